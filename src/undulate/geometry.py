@@ -1,0 +1,237 @@
+"""Curves and rigid motions: arclength, resampling, tangents, curvature, SE(2).
+
+Skeleton arrays have shape ``(frames, points, dim)``; a single curve ``(points, dim)`` is
+accepted wherever it makes sense and treated as one frame. Point 0 is the head. This layer
+knows nothing about physics.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .errors import InputError
+
+#: Gauss–Legendre order used to integrate tangent angles segment by segment.
+_GAUSS_ORDER = 8
+
+
+def as_curves(points, name: str = "points", min_points: int = 2) -> np.ndarray:
+    """Validate skeletons and return them as a float64 array ``(frames, points, dim)``.
+
+    Raises :class:`InputError` (naming ``name`` and the first bad frame) for a wrong shape,
+    fewer than ``min_points`` points, non-finite coordinates, or zero-length bodies.
+    """
+    arr = np.asarray(points, dtype=float)
+    if arr.ndim == 2:
+        arr = arr[None]
+    if arr.ndim != 3 or arr.shape[-1] not in (2, 3):
+        raise InputError(f"{name} must have shape (frames, points, 2 or 3), got {arr.shape}")
+    if arr.shape[0] == 0:
+        raise InputError(f"{name} has no frames")
+    if arr.shape[1] < min_points:
+        raise InputError(f"{name} has {arr.shape[1]} point(s) per skeleton; need >= {min_points}")
+    bad = ~np.isfinite(arr).all(axis=(1, 2))
+    if bad.any():
+        raise InputError(f"{name}: non-finite coordinates in frame {int(np.argmax(bad))}")
+    lengths = segment_lengths(arr).sum(axis=1)
+    zero = lengths <= 1e-300
+    if zero.any():
+        raise InputError(f"{name}: zero-length body in frame {int(np.argmax(zero))}")
+    return arr
+
+
+def segment_lengths(points: np.ndarray) -> np.ndarray:
+    """Lengths of the segments between consecutive points, ``(frames, points-1)``."""
+    return np.linalg.norm(np.diff(points, axis=-2), axis=-1)
+
+
+def cumulative_arclength(points: np.ndarray) -> np.ndarray:
+    """Arclength from the head at each point, ``(..., points)``, starting at 0."""
+    seg = segment_lengths(points)
+    zeros = np.zeros(seg.shape[:-1] + (1,))
+    return np.concatenate([zeros, np.cumsum(seg, axis=-1)], axis=-1)
+
+
+def body_length(points: np.ndarray) -> np.ndarray:
+    """Total polyline length per frame (m)."""
+    return segment_lengths(points).sum(axis=-1)
+
+
+def unit_tangents(points: np.ndarray) -> np.ndarray:
+    """Unit tangent of each segment, pointing from head to tail, ``(..., points-1, dim)``."""
+    d = np.diff(points, axis=-2)
+    norm = np.linalg.norm(d, axis=-1, keepdims=True)
+    if (norm == 0).any():
+        frame = int(np.argmax((norm == 0).reshape(norm.shape[0], -1).any(axis=1)))
+        raise InputError(f"coincident consecutive points in frame {frame}")
+    return d / norm
+
+
+def tangent_angles(points: np.ndarray) -> np.ndarray:
+    """Tangent angle of each segment (rad), unwrapped along the body, ``(frames, points-1)``."""
+    d = np.diff(points[..., :2], axis=-2)
+    return np.unwrap(np.arctan2(d[..., 1], d[..., 0]), axis=-1)
+
+
+def curvature(points: np.ndarray) -> np.ndarray:
+    """Signed curvature (1/m) at interior points, ``(frames, points-2)``.
+
+    kappa = d(theta)/ds, the change of tangent angle between neighbouring segments divided by
+    the mean of their lengths.
+    """
+    theta = tangent_angles(points)
+    seg = segment_lengths(points)
+    return np.diff(theta, axis=-1) / (0.5 * (seg[..., 1:] + seg[..., :-1]))
+
+
+def centroid(points: np.ndarray) -> np.ndarray:
+    """Arclength-weighted centroid of each polyline, ``(frames, dim)``.
+
+    ``sum_m l_m (p_m + p_{m+1})/2 / sum_m l_m``: the centre of a uniform inextensible rod.
+    """
+    seg = segment_lengths(points)
+    mid = 0.5 * (points[..., 1:, :] + points[..., :-1, :])
+    return (seg[..., None] * mid).sum(axis=-2) / seg.sum(axis=-1)[..., None]
+
+
+def mean_forward_angle(points: np.ndarray) -> np.ndarray:
+    """Orientation of each body (rad): the arclength-weighted mean tangent angle, turned to
+    point from tail to head, continuous across frames.
+
+    This defines the body frame of a recording; it stays well defined for coiled shapes,
+    unlike the head–tail chord.
+    """
+    theta = tangent_angles(points)
+    seg = segment_lengths(points)
+    mean = (seg * theta).sum(axis=-1) / seg.sum(axis=-1) + np.pi
+    return np.unwrap(mean)
+
+
+@njit(cache=True)
+def _resample_kernel(points, n_out):
+    frames, n_in, dim = points.shape
+    out = np.empty((frames, n_out, dim))
+    s = np.empty(n_in)
+    for f in range(frames):
+        s[0] = 0.0
+        for i in range(1, n_in):
+            acc = 0.0
+            for k in range(dim):
+                d = points[f, i, k] - points[f, i - 1, k]
+                acc += d * d
+            s[i] = s[i - 1] + np.sqrt(acc)
+        total = s[n_in - 1]
+        j = 0
+        for i in range(n_out):
+            target = total * i / (n_out - 1)
+            while j < n_in - 2 and s[j + 1] < target:
+                j += 1
+            span = s[j + 1] - s[j]
+            w = 0.0 if span == 0.0 else (target - s[j]) / span
+            w = min(max(w, 0.0), 1.0)
+            for k in range(dim):
+                out[f, i, k] = (1.0 - w) * points[f, j, k] + w * points[f, j + 1, k]
+    return out
+
+
+def resample_by_arclength(points, n_points: int) -> np.ndarray:
+    """Resample each polyline to ``n_points`` equally spaced in arclength (linear interpolation).
+
+    Head and tail are kept. Input ``(frames, points, dim)`` or ``(points, dim)``; returns the
+    same rank.
+    """
+    if int(n_points) < 2:
+        raise InputError(f"n_points must be >= 2, got {n_points}")
+    arr = np.asarray(points, dtype=float)
+    single = arr.ndim == 2
+    curves = as_curves(arr)
+    out = _resample_kernel(np.ascontiguousarray(curves), int(n_points))
+    return out[0] if single else out
+
+
+def points_from_tangent_angle(theta, s_nodes: np.ndarray) -> np.ndarray:
+    """Positions of points at arclengths ``s_nodes`` of an inextensible curve with tangent
+    angle ``theta(s)`` (vectorised over leading axes of its output).
+
+    ``x(s) = int_0^s (cos theta, sin theta) ds``, integrated exactly up to Gauss–Legendre
+    quadrature of order 8 on each interval between nodes, so the arclength between nodes is
+    exact and positions converge spectrally in the quadrature. Returns ``(..., nodes, 2)``
+    with the first node at the origin.
+
+    ``theta`` is called once with an array of arclengths of shape ``(intervals, order)`` and
+    must return an array broadcastable to ``(..., intervals, order)``.
+    """
+    s = np.asarray(s_nodes, dtype=float)
+    nodes, weights = np.polynomial.legendre.leggauss(_GAUSS_ORDER)
+    a, b = s[:-1, None], s[1:, None]
+    s_q = 0.5 * (b - a) * nodes[None, :] + 0.5 * (a + b)
+    th = np.asarray(theta(s_q), dtype=float)
+    th = np.broadcast_to(th, np.broadcast_shapes(th.shape, s_q.shape))
+    h = 0.5 * (b - a) * weights[None, :]
+    dx = (np.cos(th) * h).sum(axis=-1)
+    dy = (np.sin(th) * h).sum(axis=-1)
+    steps = np.stack([dx, dy], axis=-1)
+    zero = np.zeros(steps.shape[:-2] + (1, 2))
+    return np.concatenate([zero, np.cumsum(steps, axis=-2)], axis=-2)
+
+
+def rotation_matrix(angle) -> np.ndarray:
+    """2D rotation matrices ``(..., 2, 2)`` for angles (rad)."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
+
+
+def se2_exp(twist: np.ndarray) -> np.ndarray:
+    """Exponential map of SE(2): body-frame twists ``(..., 3)`` = (dx, dy, dtheta) to the rigid
+    displacements they generate, also as (dx, dy, dtheta) in the starting body frame.
+
+    Translation is ``V(dtheta) (dx, dy)`` with
+    ``V = [[sin a/a, -(1-cos a)/a], [(1-cos a)/a, sin a/a]]`` (series near a = 0).
+    """
+    tw = np.asarray(twist, dtype=float)
+    a = tw[..., 2]
+    small = np.abs(a) < 1e-4
+    a_safe = np.where(small, 1.0, a)
+    sin_a = np.where(small, 1 - a**2 / 6 + a**4 / 120, np.sin(a_safe) / a_safe)
+    cos_a = np.where(small, a / 2 - a**3 / 24, (1 - np.cos(a_safe)) / a_safe)
+    dx = sin_a * tw[..., 0] - cos_a * tw[..., 1]
+    dy = cos_a * tw[..., 0] + sin_a * tw[..., 1]
+    return np.stack([dx, dy, a], axis=-1)
+
+
+def compose_poses(start: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """Lab poses ``(steps+1, 3)`` = (x, y, theta) from a start pose and per-step body-frame
+    rigid displacements ``(steps, 3)`` (already exponentiated, see :func:`se2_exp`).
+
+    ``g_{k+1} = g_k * delta_k`` on SE(2): angles add, and each translation is rotated by
+    the pose it starts from. Vectorised: cumulative sums, no loop over frames.
+    """
+    steps = np.asarray(steps, dtype=float)
+    theta = start[2] + np.concatenate([[0.0], np.cumsum(steps[:, 2])])
+    c, s = np.cos(theta[:-1]), np.sin(theta[:-1])
+    lab_dx = c * steps[:, 0] - s * steps[:, 1]
+    lab_dy = s * steps[:, 0] + c * steps[:, 1]
+    x = start[0] + np.concatenate([[0.0], np.cumsum(lab_dx)])
+    y = start[1] + np.concatenate([[0.0], np.cumsum(lab_dy)])
+    return np.stack([x, y, theta], axis=-1)
+
+
+def apply_poses(poses: np.ndarray, body_points: np.ndarray) -> np.ndarray:
+    """Map body-frame points ``(frames, points, 2)`` to the lab with poses ``(frames, 3)``."""
+    rot = rotation_matrix(poses[:, 2])
+    return np.einsum("fij,fpj->fpi", rot, body_points) + poses[:, None, :2]
+
+
+def to_body_frame(lab_points: np.ndarray):
+    """Split lab-frame skeletons into body-frame shapes plus the observed rigid motion.
+
+    The body frame of each frame has its origin at the arclength-weighted centroid and its
+    x-axis along :func:`mean_forward_angle`. Returns ``(body_points, poses)`` with
+    ``apply_poses(poses, body_points) == lab_points``.
+    """
+    origin = centroid(lab_points)
+    angle = mean_forward_angle(lab_points)
+    rot_t = np.swapaxes(rotation_matrix(angle), -1, -2)
+    body = np.einsum("fij,fpj->fpi", rot_t, lab_points - origin[:, None, :])
+    return body, np.column_stack([origin, angle])

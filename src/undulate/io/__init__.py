@@ -1,0 +1,55 @@
+"""Readers and writers: WCON, NPZ, CSV recordings; results as NetCDF.
+
+Every reader returns a :class:`Recording` in SI units (m, s), point 0 the head, missing
+frames as NaN gaps. This layer knows nothing about physics.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import FormatError
+from .arrays import read_csv, read_npz, write_csv, write_npz
+from .recording import Recording
+from .wcon import read_wcon, write_wcon
+
+__all__ = [
+    "Recording",
+    "read_csv",
+    "read_npz",
+    "read_recording",
+    "read_wcon",
+    "save_dataset",
+    "write_csv",
+    "write_npz",
+    "write_wcon",
+]
+
+
+def read_recording(path, *, units: str | None = None, pixel_size: float | None = None,
+                   worm_id: str | None = None) -> Recording:
+    """Read skeletons from NPZ, CSV or WCON (``.wcon``, ``.wcon.zip``, ``.json``) by extension.
+
+    ``units`` applies to CSV (default m); NPZ and WCON carry their own. ``pixel_size`` is
+    metres per pixel for files in px.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise FormatError(path, "no such file")
+    name = path.name.lower()
+    if name.endswith(".npz"):
+        return read_npz(path, pixel_size=pixel_size)
+    if name.endswith(".csv"):
+        return read_csv(path, units=units or "m", pixel_size=pixel_size)
+    if name.endswith((".wcon", ".wcon.zip", ".json", ".zip")):
+        return read_wcon(path, worm_id=worm_id, pixel_size=pixel_size)
+    raise FormatError(path, "unknown file type; expected .npz, .csv, .wcon or .wcon.zip")
+
+
+def save_dataset(ds, path) -> None:
+    """Write an xarray Dataset to NetCDF4 (``.nc``, via h5netcdf) or Zarr (``.zarr``)."""
+    path = Path(path)
+    if path.suffix == ".zarr":
+        ds.to_zarr(path, mode="w")
+    else:
+        ds.to_netcdf(path, engine="h5netcdf")

@@ -1,0 +1,124 @@
+"""The common recording type every reader returns, and unit conversion."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import FormatError, InputError
+
+#: Length units (to metres). "px" needs a pixel size.
+LENGTH_UNITS = {
+    "m": 1.0, "meter": 1.0, "meters": 1.0, "metre": 1.0, "metres": 1.0,
+    "cm": 1e-2, "centimeter": 1e-2, "centimeters": 1e-2,
+    "mm": 1e-3, "millimeter": 1e-3, "millimeters": 1e-3, "millimetre": 1e-3,
+    "millimetres": 1e-3,
+    "um": 1e-6, "µm": 1e-6, "μm": 1e-6, "micron": 1e-6, "microns": 1e-6,
+    "micrometer": 1e-6, "micrometers": 1e-6, "micrometre": 1e-6, "micrometres": 1e-6,
+    "nm": 1e-9, "nanometer": 1e-9, "nanometers": 1e-9,
+}
+#: Time units (to seconds).
+TIME_UNITS = {
+    "s": 1.0, "sec": 1.0, "second": 1.0, "seconds": 1.0,
+    "ms": 1e-3, "millisecond": 1e-3, "milliseconds": 1e-3,
+    "min": 60.0, "minute": 60.0, "minutes": 60.0,
+    "h": 3600.0, "hr": 3600.0, "hour": 3600.0, "hours": 3600.0,
+}
+
+
+def length_scale(unit, source, pixel_size: float | None = None, what: str = "units") -> float:
+    """Metres per unit for a length unit string; ``px`` needs ``pixel_size`` (m/px)."""
+    key = str(unit).strip()
+    if key in ("px", "pixel", "pixels"):
+        if pixel_size is None or not float(pixel_size) > 0:
+            raise FormatError(source, f"{what} are pixels: give a pixel size (m per px)")
+        return float(pixel_size)
+    if key.lower() in LENGTH_UNITS or key in LENGTH_UNITS:
+        return LENGTH_UNITS.get(key, LENGTH_UNITS.get(key.lower()))
+    raise FormatError(source, f"unknown length unit {unit!r} for {what}; "
+                      f"known: m, cm, mm, um, nm, px")
+
+
+def time_scale(unit, source, what: str = "t") -> float:
+    """Seconds per unit for a time unit string."""
+    key = str(unit).strip().lower()
+    if key in TIME_UNITS:
+        return TIME_UNITS[key]
+    raise FormatError(source, f"unknown time unit {unit!r} for {what}; known: s, ms, min, h")
+
+
+@dataclass
+class Recording:
+    """Skeletons of one animal in the lab frame.
+
+    Attributes:
+        t: ``(frames,)`` time (s), strictly increasing.
+        xy: ``(frames, points, 2)`` coordinates (m), point 0 the head; a missing frame is
+            all NaN (a gap), never interpolated.
+        source: file name (for messages).
+        head_known: whether point 0 is known to be the head.
+        notes: what the reader did that a user should know (resampling, chosen id, ...).
+    """
+
+    t: np.ndarray
+    xy: np.ndarray
+    source: str = "<array>"
+    head_known: bool = True
+    notes: list = field(default_factory=list)
+    metadata: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.t = np.asarray(self.t, dtype=float)
+        self.xy = np.asarray(self.xy, dtype=float)
+        if self.xy.ndim != 3 or self.xy.shape[-1] != 2:
+            raise InputError(f"{self.source}: skeletons must be (frames, points, 2), "
+                             f"got {self.xy.shape}")
+        if self.t.shape != (self.xy.shape[0],):
+            raise InputError(f"{self.source}: {self.t.shape[0] if self.t.ndim else 0} times "
+                             f"for {self.xy.shape[0]} frames")
+        if not np.all(np.isfinite(self.t)):
+            raise InputError(f"{self.source}: non-finite time at frame "
+                             f"{int(np.argmax(~np.isfinite(self.t)))}")
+        dt = np.diff(self.t)
+        if np.any(dt <= 0):
+            raise InputError(f"{self.source}: time not strictly increasing at frame "
+                             f"{int(np.argmax(dt <= 0)) + 1}")
+        partial = np.isnan(self.xy).any(axis=(1, 2)) & ~np.isnan(self.xy).all(axis=(1, 2))
+        if partial.any():
+            self.xy[partial] = np.nan
+            self.notes.append(f"{int(partial.sum())} frame(s) with some missing points "
+                              "treated as missing")
+        if np.isinf(self.xy).any():
+            raise InputError(f"{self.source}: infinite coordinate in frame "
+                             f"{int(np.argmax(np.isinf(self.xy).any(axis=(1, 2))))}")
+
+    @property
+    def frames(self) -> int:
+        return self.xy.shape[0]
+
+    @property
+    def points(self) -> int:
+        return self.xy.shape[1]
+
+    @property
+    def valid(self) -> np.ndarray:
+        """``(frames,)`` True where the skeleton is present."""
+        return np.isfinite(self.xy).all(axis=(1, 2))
+
+    def segments(self, min_frames: int = 2) -> list[slice]:
+        """Runs of consecutive valid frames (gaps split them), at least ``min_frames`` long."""
+        v = np.concatenate([[False], self.valid, [False]]).astype(int)
+        starts = np.flatnonzero(np.diff(v) == 1)
+        stops = np.flatnonzero(np.diff(v) == -1)
+        return [slice(a, b) for a, b in zip(starts, stops) if b - a >= min_frames]
+
+    def require_usable(self, min_points: int = 3) -> None:
+        """Raise :class:`InputError` unless the recording can drive a simulation."""
+        if self.points < min_points:
+            raise InputError(f"{self.source}: {self.points} point(s) per skeleton; "
+                             f"need >= {min_points} (centroid-only data has no shapes)")
+        if not self.valid.any():
+            raise InputError(f"{self.source}: no valid frame (all coordinates missing)")
+        if not self.segments():
+            raise InputError(f"{self.source}: no two consecutive valid frames")

@@ -1,0 +1,21 @@
+"""Force- and torque-free motion of bodies in resistive media (see :mod:`.core`)."""
+
+from .core import (
+    METHODS,
+    StepSolution,
+    check_time,
+    integrate_poses,
+    solve_elements,
+    solve_shapes,
+)
+from .results import simulate
+
+__all__ = [
+    "METHODS",
+    "StepSolution",
+    "check_time",
+    "integrate_poses",
+    "simulate",
+    "solve_elements",
+    "solve_shapes",
+]

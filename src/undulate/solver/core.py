@@ -1,0 +1,133 @@
+"""The solver's public API: exact (or relaxation) force-free motion of a shape sequence.
+
+Only the sequence of shapes matters (rate independence): every step k -> k+1 yields a
+rigid displacement of the body frame, evaluated at the step's midpoint shape, and the lab
+pose is composed on SE(2) as ``g_{k+1} = g_k exp(xi_k)`` (second order in the step).
+Time, where given, only converts displacements into velocities, forces and power.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import geometry
+from ..bodies import DragElements, segment_drag
+from ..errors import InputError, ParameterError
+from ..media import ResistiveMedium
+from . import kernels
+
+METHODS = ("exact", "relaxation", "numpy")
+
+
+@dataclass(frozen=True)
+class StepSolution:
+    """Per-step results of the force balance (body frame, rate independent).
+
+    Attributes:
+        twists: ``(steps, 3)`` rigid displacement (dx, dy, dtheta) of the body-frame
+            origin over each step, in the body frame (m, m, rad).
+        residual_force, residual_torque: ``(steps,)`` |net force| / sum |f_m| and
+            |net torque| / sum |q_m x f_m| measured from the element forces.
+        dissipation: ``(steps,)`` sum_m v_m^T C_m v_m with v_m the element displacement:
+            energy dissipated over the step times its duration (J s).
+        forces: ``(steps, elements, 2)`` element forces times the step duration (N s),
+            body frame, or None.
+        iterations: relaxation iterations per step, or None for the exact solver.
+    """
+
+    twists: np.ndarray
+    residual_force: np.ndarray
+    residual_torque: np.ndarray
+    dissipation: np.ndarray
+    forces: np.ndarray | None = None
+    iterations: np.ndarray | None = None
+
+
+def _unpack(out: np.ndarray, forces, iterations=None) -> StepSolution:
+    bad = ~np.isfinite(out).all(axis=1)
+    if bad.any():
+        raise InputError(
+            f"degenerate body at step {int(np.argmax(bad))}: the drag system is singular "
+            "(all elements coincident or collinear point-like)"
+        )
+    return StepSolution(
+        twists=out[:, : kernels.OUT_RES_FORCE].copy(),
+        residual_force=out[:, kernels.OUT_RES_FORCE].copy(),
+        residual_torque=out[:, kernels.OUT_RES_TORQUE].copy(),
+        dissipation=out[:, kernels.OUT_DISSIPATION].copy(),
+        forces=forces,
+        iterations=iterations,
+    )
+
+
+def solve_shapes(shapes, medium: ResistiveMedium, *, method: str = "exact", drag_scale=None,
+                 with_forces: bool = False, tolerance: float = 1e-10,
+                 max_iterations: int = 1_000_000) -> StepSolution:
+    """Force- and torque-free rigid displacements of a filament over each step.
+
+    Args:
+        shapes: body-frame polylines ``(frames >= 2, points >= 2, 2)`` (m).
+        medium: the resistive medium (c_par, c_perp).
+        method: ``"exact"`` (compiled linear solve), ``"relaxation"`` (the iterative nudging
+            of the literature, to ``tolerance``) or ``"numpy"`` (vectorised NumPy).
+        drag_scale: optional per-segment factor on both coefficients (e.g. a taper).
+        with_forces: also return the element forces.
+    """
+    pts = np.ascontiguousarray(geometry.as_curves(shapes, "shapes"))
+    if pts.shape[-1] != 2:
+        raise InputError("the planar solver needs shapes with 2 coordinates")
+    if pts.shape[0] < 2:
+        raise InputError("need at least two frames (one step) to find a motion")
+    if method not in METHODS:
+        raise ParameterError(f"method must be one of {METHODS}, got {method!r}")
+    c_par, c_perp = segment_drag(medium, pts.shape[1] - 1, drag_scale)
+    if method == "numpy":
+        from ..bodies import filament
+        from .reference import solve_elements_numpy
+
+        twists = solve_elements_numpy(filament(pts, medium, drag_scale))
+        nan = np.full(len(twists), np.nan)
+        return StepSolution(twists, nan, nan, nan)
+    forces = np.zeros((pts.shape[0] - 1 if with_forces else 0, pts.shape[1] - 1, 2))
+    if method == "relaxation":
+        out, its = kernels.filament_steps_relaxation(pts, c_par, c_perp, float(tolerance),
+                                                     int(max_iterations))
+        if np.any(its > max_iterations):
+            raise ParameterError(
+                f"relaxation did not converge to {tolerance:g} within {max_iterations} "
+                f"iterations at step {int(np.argmax(its > max_iterations))}"
+            )
+        return _unpack(out, None, its)
+    out = kernels.filament_steps(pts, c_par, c_perp, forces)
+    return _unpack(out, forces if with_forces else None)
+
+
+def solve_elements(elements: DragElements, *, with_forces: bool = False) -> StepSolution:
+    """Exact force- and torque-free rigid displacements of any composite body."""
+    arrays = [np.ascontiguousarray(x, dtype=float) for x in elements._fields()]
+    if not all(np.isfinite(x).all() for x in arrays):
+        raise InputError("drag elements contain non-finite values")
+    steps, count = arrays[0].shape[:2]
+    forces = np.zeros((steps if with_forces else 0, count, 2))
+    out = kernels.element_steps(*arrays, forces)
+    return _unpack(out, forces if with_forces else None)
+
+
+def integrate_poses(twists: np.ndarray, start_pose=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Lab poses ``(steps+1, 3)`` of the body frame from body-frame step twists."""
+    return geometry.compose_poses(np.asarray(start_pose, dtype=float), geometry.se2_exp(twists))
+
+
+def check_time(time, frames: int) -> np.ndarray:
+    """Validate a time vector (s): finite, one per frame, strictly increasing."""
+    t = np.asarray(time, dtype=float)
+    if t.shape != (frames,):
+        raise InputError(f"time has shape {t.shape}, expected ({frames},)")
+    if not np.all(np.isfinite(t)):
+        raise InputError(f"time is not finite at frame {int(np.argmax(~np.isfinite(t)))}")
+    dt = np.diff(t)
+    if np.any(dt <= 0):
+        raise InputError(f"time is not strictly increasing at frame {int(np.argmax(dt <= 0)) + 1}")
+    return t

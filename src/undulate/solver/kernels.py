@@ -1,0 +1,279 @@
+"""Compiled kernels of the planar force/torque balance (Numba, cached, parallel over steps).
+
+For one step between two shapes, each drag element m has a body-frame position q_m, a shape
+displacement d_m over the step, a unit tangent t_m and weighted coefficients
+(a_m, n_m) = w_m (c_par, c_perp). Its resistance tensor is
+``C_m = n_m I + (a_m - n_m) t_m t_m^T``. With the unknown rigid displacement
+xi = (dx, dy, dtheta) of the body frame, the element moves by ``v_m = G_m xi + d_m`` with
+``G_m = [[1, 0, -q_y], [0, 1, q_x]]``, and zero net force and torque reads
+
+    A xi = b,   A = sum_m G_m^T C_m G_m,   b = -sum_m G_m^T C_m d_m,
+
+a 3x3 symmetric positive-definite system per step (DESIGN.md). All quantities are
+displacements, not velocities, so the kernels never see time (rate independence); forces
+are "force x dt" and the dissipation sum is ``sum_m v_m^T C_m v_m`` (energy x dt).
+
+Each step returns xi, the relative force and torque residuals measured from the element
+forces themselves (not from A xi - b), and the dissipation sum.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+#: Columns of the per-step output array.
+OUT_DX, OUT_DY, OUT_DTHETA, OUT_RES_FORCE, OUT_RES_TORQUE, OUT_DISSIPATION = range(6)
+N_OUT = 6
+
+
+@njit(cache=True, inline="always")
+def _tensor(tx, ty, a, n):
+    """Entries (c11, c12, c22) of C = n I + (a - n) t t^T."""
+    d = a - n
+    return n + d * tx * tx, d * tx * ty, n + d * ty * ty
+
+
+@njit(cache=True, inline="always")
+def _accumulate(sys, qx, qy, dx, dy, tx, ty, a, n):
+    """Add one element's contribution to the packed system
+    sys = [A00, A01, A02, A11, A12, A22, b0, b1, b2]."""
+    c11, c12, c22 = _tensor(tx, ty, a, n)
+    sys[0] += c11
+    sys[1] += c12
+    sys[2] += c12 * qx - c11 * qy
+    sys[3] += c22
+    sys[4] += c22 * qx - c12 * qy
+    sys[5] += c11 * qy * qy - 2.0 * c12 * qx * qy + c22 * qx * qx
+    fx = c11 * dx + c12 * dy
+    fy = c12 * dx + c22 * dy
+    sys[6] -= fx
+    sys[7] -= fy
+    sys[8] -= qx * fy - qy * fx
+
+
+@njit(cache=True, inline="always")
+def _solve_packed(sys, xi):
+    """Solve the 3x3 SPD system in ``sys`` by Cholesky into ``xi``; False if not SPD."""
+    l00 = sys[0]
+    if not l00 > 0.0:
+        return False
+    l00 = np.sqrt(l00)
+    l10 = sys[1] / l00
+    l20 = sys[2] / l00
+    l11 = sys[3] - l10 * l10
+    if not l11 > 0.0:
+        return False
+    l11 = np.sqrt(l11)
+    l21 = (sys[4] - l20 * l10) / l11
+    l22 = sys[5] - l20 * l20 - l21 * l21
+    if not l22 > 1e-14 * sys[5]:
+        return False
+    l22 = np.sqrt(l22)
+    y0 = sys[6] / l00
+    y1 = (sys[7] - l10 * y0) / l11
+    y2 = (sys[8] - l20 * y0 - l21 * y1) / l22
+    xi[2] = y2 / l22
+    xi[1] = (y1 - l21 * xi[2]) / l11
+    xi[0] = (y0 - l10 * xi[1] - l20 * xi[2]) / l00
+    return True
+
+
+@njit(cache=True, inline="always")
+def _element_force(xi, qx, qy, dx, dy, tx, ty, a, n):
+    """Force (x dt) on one element, f = -C (G xi + d), and its velocity (x dt)."""
+    vx = xi[0] - xi[2] * qy + dx
+    vy = xi[1] + xi[2] * qx + dy
+    c11, c12, c22 = _tensor(tx, ty, a, n)
+    return -(c11 * vx + c12 * vy), -(c12 * vx + c22 * vy), vx, vy
+
+
+@njit(cache=True, inline="always")
+def _balance_add(acc, qx, qy, fx, fy, vx, vy):
+    """Accumulate [Fx, Fy, T, sum|f|, sum|q x f|, dissipation] from one element force."""
+    torque = qx * fy - qy * fx
+    acc[0] += fx
+    acc[1] += fy
+    acc[2] += torque
+    acc[3] += np.sqrt(fx * fx + fy * fy)
+    acc[4] += abs(torque)
+    acc[5] -= fx * vx + fy * vy
+
+
+@njit(cache=True, inline="always")
+def _store_step(out, k, xi, acc, rx, ry):
+    """Write the step's rigid displacement about the frame origin and its residuals.
+
+    The kernels work about a reference point r (the shape's centroid) for conditioning;
+    the displacement of the origin is u_0 = u_r - dtheta x r.
+    """
+    out[k, OUT_DX] = xi[0] + xi[2] * ry
+    out[k, OUT_DY] = xi[1] - xi[2] * rx
+    out[k, OUT_DTHETA] = xi[2]
+    out[k, OUT_RES_FORCE] = np.sqrt(acc[0] ** 2 + acc[1] ** 2) / acc[3] if acc[3] > 0 else 0.0
+    out[k, OUT_RES_TORQUE] = abs(acc[2]) / acc[4] if acc[4] > 0 else 0.0
+    out[k, OUT_DISSIPATION] = acc[5]
+
+
+@njit(cache=True, inline="always")
+def _filament_element(points, k, m, rx, ry):
+    """Element m of the step k -> k+1 of a polyline sequence: midpoint position and
+    displacement of segment m (relative to r), midshape unit tangent and mean length."""
+    ax0, ay0 = points[k, m, 0], points[k, m, 1]
+    ax1, ay1 = points[k, m + 1, 0], points[k, m + 1, 1]
+    bx0, by0 = points[k + 1, m, 0], points[k + 1, m, 1]
+    bx1, by1 = points[k + 1, m + 1, 0], points[k + 1, m + 1, 1]
+    qx = 0.25 * (ax0 + ax1 + bx0 + bx1) - rx
+    qy = 0.25 * (ay0 + ay1 + by0 + by1) - ry
+    dx = 0.5 * (bx0 + bx1 - ax0 - ax1)
+    dy = 0.5 * (by0 + by1 - ay0 - ay1)
+    ex = 0.5 * (ax1 + bx1 - ax0 - bx0)
+    ey = 0.5 * (ay1 + by1 - ay0 - by0)
+    e = np.sqrt(ex * ex + ey * ey)
+    length = 0.5 * (np.hypot(ax1 - ax0, ay1 - ay0) + np.hypot(bx1 - bx0, by1 - by0))
+    return qx, qy, dx, dy, ex / e, ey / e, length
+
+
+@njit(cache=True, inline="always")
+def _reference_point(points, k):
+    n = points.shape[1]
+    rx = 0.0
+    ry = 0.0
+    for i in range(n):
+        rx += points[k, i, 0]
+        ry += points[k, i, 1]
+    return rx / n, ry / n
+
+
+@njit(cache=True, parallel=True)
+def filament_steps(points, c_par, c_perp, forces):
+    """Exact force-free rigid displacements for a polyline shape sequence.
+
+    Args:
+        points: body-frame shapes ``(frames, n, 2)``; steps are frame k -> k+1.
+        c_par, c_perp: drag per unit length of each segment ``(n-1,)`` (Pa s).
+        forces: output ``(frames-1, n-1, 2)`` for the element forces x dt, or an array
+            with zero steps to skip them.
+
+    Returns ``(frames-1, N_OUT)``: see the OUT_* columns. A step whose system is not
+    positive definite gets NaN (the caller reports it).
+    """
+    steps = points.shape[0] - 1
+    segments = points.shape[1] - 1
+    out = np.empty((steps, N_OUT))
+    want_forces = forces.shape[0] == steps
+    for k in prange(steps):
+        rx, ry = _reference_point(points, k)
+        sys = np.zeros(9)
+        for m in range(segments):
+            qx, qy, dx, dy, tx, ty, w = _filament_element(points, k, m, rx, ry)
+            _accumulate(sys, qx, qy, dx, dy, tx, ty, w * c_par[m], w * c_perp[m])
+        xi = np.zeros(3)
+        if not _solve_packed(sys, xi):
+            out[k, :] = np.nan
+            continue
+        acc = np.zeros(6)
+        for m in range(segments):
+            qx, qy, dx, dy, tx, ty, w = _filament_element(points, k, m, rx, ry)
+            fx, fy, vx, vy = _element_force(xi, qx, qy, dx, dy, tx, ty, w * c_par[m], w * c_perp[m])
+            _balance_add(acc, qx, qy, fx, fy, vx, vy)
+            if want_forces:
+                forces[k, m, 0] = fx
+                forces[k, m, 1] = fy
+        _store_step(out, k, xi, acc, rx, ry)
+    return out
+
+
+@njit(cache=True, parallel=True)
+def element_steps(positions, displacements, tangents, a, n, forces):
+    """Exact force-free rigid displacements for generic drag elements (composites).
+
+    Args:
+        positions, displacements, tangents: ``(steps, elements, 2)`` body frame; tangents
+            are unit vectors (any unit vector for isotropic elements such as spheres).
+        a, n: weighted tangential and normal coefficients ``(steps, elements)`` (N s / m).
+        forces: output ``(steps, elements, 2)`` or an array with zero steps.
+    """
+    steps, elements = positions.shape[0], positions.shape[1]
+    out = np.empty((steps, N_OUT))
+    want_forces = forces.shape[0] == steps
+    for k in prange(steps):
+        rx = 0.0
+        ry = 0.0
+        for m in range(elements):
+            rx += positions[k, m, 0]
+            ry += positions[k, m, 1]
+        rx /= elements
+        ry /= elements
+        sys = np.zeros(9)
+        for m in range(elements):
+            _accumulate(sys, positions[k, m, 0] - rx, positions[k, m, 1] - ry,
+                        displacements[k, m, 0], displacements[k, m, 1],
+                        tangents[k, m, 0], tangents[k, m, 1], a[k, m], n[k, m])
+        xi = np.zeros(3)
+        if not _solve_packed(sys, xi):
+            out[k, :] = np.nan
+            continue
+        acc = np.zeros(6)
+        for m in range(elements):
+            qx = positions[k, m, 0] - rx
+            qy = positions[k, m, 1] - ry
+            fx, fy, vx, vy = _element_force(xi, qx, qy, displacements[k, m, 0],
+                                            displacements[k, m, 1], tangents[k, m, 0],
+                                            tangents[k, m, 1], a[k, m], n[k, m])
+            _balance_add(acc, qx, qy, fx, fy, vx, vy)
+            if want_forces:
+                forces[k, m, 0] = fx
+                forces[k, m, 1] = fy
+        _store_step(out, k, xi, acc, rx, ry)
+    return out
+
+
+@njit(cache=True, parallel=True)
+def filament_steps_relaxation(points, c_par, c_perp, tolerance, max_iterations):
+    """The relaxation method of the literature, for comparison with :func:`filament_steps`.
+
+    Starting from no rigid motion, the body is repeatedly nudged: translated by
+    ``alpha F / sum(n)`` and rotated by ``alpha T / sum(n |q|^2)`` against the net force F
+    and torque T of the current trial motion, until ``|F| <= tol sum|f|`` and
+    ``|T| <= tol sum|q x f|``. This is preconditioned gradient descent on the dissipation;
+    since ``xi^T A xi <= 2 xi^T P xi`` for the diagonal preconditioner P used, the step
+    ``alpha = 0.5`` is stable, and the iterations needed grow with K.
+
+    Returns ``(out, iterations)`` with ``out`` as in :func:`filament_steps` and the number of
+    iterations of each step (``max_iterations + 1`` marks a step that did not converge).
+    """
+    steps = points.shape[0] - 1
+    segments = points.shape[1] - 1
+    out = np.empty((steps, N_OUT))
+    iterations = np.zeros(steps, dtype=np.int64)
+    alpha = 0.5
+    for k in prange(steps):
+        rx, ry = _reference_point(points, k)
+        n_sum = 0.0
+        nq2_sum = 0.0
+        for m in range(segments):
+            qx, qy, dx, dy, tx, ty, w = _filament_element(points, k, m, rx, ry)
+            n_sum += w * c_perp[m]
+            nq2_sum += w * c_perp[m] * (qx * qx + qy * qy)
+        xi = np.zeros(3)
+        acc = np.zeros(6)
+        it = 0
+        while True:
+            acc[:] = 0.0
+            for m in range(segments):
+                qx, qy, dx, dy, tx, ty, w = _filament_element(points, k, m, rx, ry)
+                fx, fy, vx, vy = _element_force(xi, qx, qy, dx, dy, tx, ty,
+                                                w * c_par[m], w * c_perp[m])
+                _balance_add(acc, qx, qy, fx, fy, vx, vy)
+            force_ok = np.sqrt(acc[0] ** 2 + acc[1] ** 2) <= tolerance * acc[3]
+            torque_ok = abs(acc[2]) <= tolerance * acc[4]
+            if (force_ok and torque_ok) or it > max_iterations:
+                break
+            xi[0] += alpha * acc[0] / n_sum
+            xi[1] += alpha * acc[1] / n_sum
+            xi[2] += alpha * acc[2] / nq2_sum
+            it += 1
+        iterations[k] = it
+        _store_step(out, k, xi, acc, rx, ry)
+    return out, iterations

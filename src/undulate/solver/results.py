@@ -1,0 +1,97 @@
+"""Simulation results as an xarray Dataset (named dims, SI units in attributes)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import geometry
+from ..media import ResistiveMedium
+from .core import check_time, integrate_poses, solve_shapes
+
+
+def simulate(shapes, medium: ResistiveMedium, *, time=None, start_pose=(0.0, 0.0, 0.0),
+             method: str = "exact", drag_scale=None, tolerance: float = 1e-10, attrs=None):
+    """Move a body through its shape sequence in ``medium`` and return an ``xarray.Dataset``.
+
+    Args:
+        shapes: body-frame polylines ``(frames, points, 2)`` (m); point 0 is the head.
+        medium: a :class:`~undulate.media.ResistiveMedium`.
+        time: ``(frames,)`` strictly increasing times (s), or None: the path is the same
+            (rate independence); only velocities, forces and power need time.
+        start_pose: lab pose (x, y, theta) of the body frame at the first frame.
+        method: ``"exact"`` or ``"relaxation"`` (see :func:`solve_shapes`).
+
+    Dims: ``time`` (frames), ``step`` (frames - 1), ``point``, ``segment``, ``space`` (x, y).
+    Variables: ``body_shape``, ``lab_points``, ``pose_x/pose_y/pose_theta`` (body-frame
+    origin and orientation in the lab), ``centroid``, ``step_twist`` (body-frame rigid
+    displacement per step), ``residual_force``, ``residual_torque``, ``dissipation``; with
+    time also ``velocity`` and ``angular_velocity`` of the frame, ``power`` (W),
+    ``element_force`` (N, lab frame) and ``energy`` (J, per step).
+    """
+    import xarray as xr
+
+    shapes = geometry.as_curves(shapes, "shapes")
+    solution = solve_shapes(shapes, medium, method=method, drag_scale=drag_scale,
+                            with_forces=method == "exact", tolerance=tolerance)
+    poses = integrate_poses(solution.twists, start_pose)
+    lab = geometry.apply_poses(poses, shapes)
+    frames = shapes.shape[0]
+    has_time = time is not None
+    t = check_time(time, frames) if has_time else np.arange(frames, dtype=float)
+    t_mid = 0.5 * (t[1:] + t[:-1])
+
+    data = {
+        "body_shape": (("time", "point", "space"), shapes, {"units": "m"}),
+        "lab_points": (("time", "point", "space"), lab, {"units": "m"}),
+        "pose_x": ("time", poses[:, 0], {"units": "m"}),
+        "pose_y": ("time", poses[:, 1], {"units": "m"}),
+        "pose_theta": ("time", poses[:, 2], {"units": "rad"}),
+        "centroid": (("time", "space"), geometry.centroid(lab), {"units": "m"}),
+        "step_twist": (("step", "dof"), solution.twists,
+                       {"units": "m, m, rad", "description": "body-frame rigid displacement"}),
+        "residual_force": ("step", solution.residual_force,
+                           {"description": "|sum f| / sum |f| at each step"}),
+        "residual_torque": ("step", solution.residual_torque,
+                            {"description": "|sum q x f| / sum |q x f| at each step"}),
+        "dissipation": ("step", solution.dissipation,
+                        {"units": "J s", "description": "sum w v^T C v with v per step"}),
+    }
+    if solution.iterations is not None:
+        data["iterations"] = ("step", solution.iterations)
+    if has_time:
+        dt = np.diff(t)
+        rot = geometry.rotation_matrix(poses[:-1, 2])
+        lab_steps = np.einsum("sij,sj->si", rot, geometry.se2_exp(solution.twists)[:, :2])
+        data["velocity"] = (("step", "space"), lab_steps / dt[:, None], {"units": "m/s"})
+        data["angular_velocity"] = ("step", solution.twists[:, 2] / dt, {"units": "rad/s"})
+        data["energy"] = ("step", solution.dissipation / dt, {"units": "J"})
+        data["power"] = ("step", solution.dissipation / dt**2, {"units": "W"})
+        if solution.forces is not None:
+            mid_rot = geometry.rotation_matrix(0.5 * (poses[1:, 2] + poses[:-1, 2]))
+            lab_forces = np.einsum("sij,smj->smi", mid_rot, solution.forces) / dt[:, None, None]
+            data["element_force"] = (("step", "segment", "space"), lab_forces, {"units": "N"})
+    coords = {
+        "time": ("time", t, {"units": "s" if has_time else "frame"}),
+        "time_mid": ("step", t_mid, {"units": "s" if has_time else "frame"}),
+        "space": ["x", "y"],
+        "dof": ["dx", "dy", "dtheta"],
+    }
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update(
+        {
+            "medium": medium.name,
+            "c_par": medium.c_par,
+            "c_perp": medium.c_perp,
+            "K": medium.K,
+            "method": method,
+            "body_length": float(np.median(geometry.body_length(shapes))),
+            "max_residual_force": float(np.max(solution.residual_force, initial=0.0)),
+            "max_residual_torque": float(np.max(solution.residual_torque, initial=0.0)),
+            "has_time": int(has_time),
+            "software": "undulate",
+        }
+    )
+    if medium.viscosity is not None:
+        ds.attrs["viscosity"] = medium.viscosity
+    ds.attrs.update(attrs or {})
+    return ds

@@ -1,0 +1,115 @@
+"""Closed-form results of low-Reynolds-number locomotion (SI units throughout).
+
+Sources are cited per function; see also ``shared/specs/references.md``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import ParameterError, require_positive
+
+
+def reynolds_number(density: float, speed: float, length: float, viscosity: float) -> float:
+    """Re = rho U L / mu (dimensionless); density kg/m^3, speed m/s, length m, viscosity Pa s."""
+    return density * abs(speed) * length / require_positive("viscosity", viscosity)
+
+
+def stokes_drag_coefficient(viscosity: float, radius: float) -> float:
+    """Stokes' law for a sphere, F = 6 pi mu a U: returns 6 pi mu a (N s/m)."""
+    return 6 * np.pi * require_positive("viscosity", viscosity) * require_positive("radius", radius)
+
+
+def stokes_rotational_drag(viscosity: float, radius: float) -> float:
+    """Rotational Stokes drag of a sphere, T = 8 pi mu a^3 Omega: returns 8 pi mu a^3 (N m s)."""
+    return 8 * np.pi * require_positive("viscosity", viscosity) * require_positive("radius", radius) ** 3
+
+
+def _log_ratio(name: str, numerator: float, radius: float) -> float:
+    ratio = numerator / require_positive("radius", radius)
+    if ratio <= np.e:
+        raise ParameterError(f"{name}/radius = {ratio:.3g} is too small for slender-body theory")
+    return float(np.log(ratio))
+
+
+def lighthill_coefficients(viscosity: float, radius: float, wavelength: float):
+    """Lighthill (1976, SIAM Rev. 18:161) drag per unit length, (c_par, c_perp) in Pa s.
+
+    c_perp = 4 pi mu / (ln(2q/a) + 1/2), c_par = 2 pi mu / ln(2q/a), q = 0.09 Lambda,
+    with ``wavelength`` Lambda measured along the body and ``radius`` a.
+    """
+    mu = require_positive("viscosity", viscosity)
+    log = _log_ratio("2q", 2 * 0.09 * require_positive("wavelength", wavelength), radius)
+    return 2 * np.pi * mu / log, 4 * np.pi * mu / (log + 0.5)
+
+
+def cox_coefficients(viscosity: float, radius: float, length: float):
+    """Cox (1970, J. Fluid Mech. 44:791) slender rod of length L, (c_par, c_perp) in Pa s.
+
+    c_perp = 4 pi mu / (ln(L/a) + 1/2), c_par = 2 pi mu / (ln(L/a) - 1/2).
+    """
+    mu = require_positive("viscosity", viscosity)
+    log = _log_ratio("length", require_positive("length", length), radius)
+    return 2 * np.pi * mu / (log - 0.5), 4 * np.pi * mu / (log + 0.5)
+
+
+def gray_hancock_coefficients(viscosity: float, radius: float, wavelength: float):
+    """Gray & Hancock (1955, J. Exp. Biol. 32:802), (c_par, c_perp) in Pa s.
+
+    c_perp = 4 pi mu / (ln(2 lambda/a) + 1/2), c_par = 2 pi mu / (ln(2 lambda/a) - 1/2).
+    """
+    mu = require_positive("viscosity", viscosity)
+    log = _log_ratio("2 wavelength", 2 * require_positive("wavelength", wavelength), radius)
+    return 2 * np.pi * mu / (log - 0.5), 4 * np.pi * mu / (log + 0.5)
+
+
+def gray_hancock_B(amplitude, wavelength):
+    """B = 2 pi^2 A^2 / lambda^2, the mean squared slope of y = A sin(2 pi x / lambda)."""
+    return 2 * np.pi**2 * np.asarray(amplitude) ** 2 / np.asarray(wavelength) ** 2
+
+
+def gray_hancock_slip_ratio(K, amplitude, wavelength):
+    """Gray–Hancock slip v_slip / v_wave = (B + 1) / (K B + 1) for a sinusoid (dimensionless).
+
+    The forward speed is then v_prog = v_wave (1 - slip ratio) = v_wave (K-1) B / (1 + K B).
+    """
+    B = gray_hancock_B(amplitude, wavelength)
+    return (B + 1) / (np.asarray(K) * B + 1)
+
+
+def infinite_wave_slip_ratio(K, mean_sin2):
+    """Exact RFT slip of an infinitely long periodic planar wave (Lighthill 1975, ch. 3):
+
+    v_slip / v_wave = 1 / (1 + (K - 1) <sin^2 psi>), psi the tangent angle to the swimming
+    axis, the mean taken over arclength.
+    """
+    return 1.0 / (1.0 + (np.asarray(K) - 1.0) * np.asarray(mean_sin2))
+
+
+def sine_mean_sin2(amplitude_over_wavelength):
+    """<sin^2 psi> over arclength for y = A sin(2 pi x/lambda), in closed form:
+
+    S = 1 - K(m) / ((1 + eps^2) E(m)), eps = 2 pi A / lambda, m = eps^2 / (1 + eps^2),
+    with K, E the complete elliptic integrals (parameter convention of scipy).
+    """
+    from scipy.special import ellipe, ellipk
+
+    eps2 = (2 * np.pi * np.asarray(amplitude_over_wavelength, dtype=float)) ** 2
+    m = eps2 / (1 + eps2)
+    return 1 - ellipk(m) / ((1 + eps2) * ellipe(m))
+
+
+def sine_arclength_per_wavelength(amplitude_over_wavelength):
+    """Lambda / lambda: arclength of one wavelength of a sinusoid over its wavelength,
+    (2/pi) sqrt(1 + eps^2) E(m) with eps, m as in :func:`sine_mean_sin2`."""
+    from scipy.special import ellipe
+
+    eps2 = (2 * np.pi * np.asarray(amplitude_over_wavelength, dtype=float)) ** 2
+    return 2 / np.pi * np.sqrt(1 + eps2) * ellipe(eps2 / (1 + eps2))
+
+
+def mean_sin2_of_tangent_angle(theta, weights=None):
+    """<sin^2 psi> over arclength from tangent-angle samples (rad) with arclength weights."""
+    theta = np.asarray(theta, dtype=float)
+    w = np.ones_like(theta) if weights is None else np.asarray(weights, dtype=float)
+    return float((np.sin(theta) ** 2 * w).sum() / w.sum())
