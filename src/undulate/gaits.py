@@ -48,6 +48,11 @@ class Gait:
         return None
 
     @property
+    def body_wavelength(self) -> float | None:
+        """Wavelength measured along the body, in arclength (m); None without a wave."""
+        return None
+
+    @property
     def wave_speed(self) -> float | None:
         """Wave speed relative to the body along the swimming axis, c = f lambda_x (m/s)."""
         lam = self.wavelength_x
@@ -103,6 +108,10 @@ class LateralSinusoid(Gait):
     @property
     def wavelength_x(self) -> float:
         return self.wavelength
+
+    @property
+    def body_wavelength(self) -> float:
+        return self.arclength_per_wavelength
 
     @property
     def _eps_m_k(self):
@@ -176,6 +185,10 @@ class TangentAngleGait(Gait):
         t = np.asarray(t, dtype=float)[:, None, None]
         pts = points_from_tangent_angle(lambda s: self._theta_at(s[None], t), self.arclength)
         return np.broadcast_to(pts, (t.shape[0],) + pts.shape[-2:])
+
+    @property
+    def body_wavelength(self) -> float | None:
+        return None if self.waves_on_body is None else self.length / self.waves_on_body
 
     @property
     def wavelength_x(self) -> float | None:

@@ -1,0 +1,221 @@
+"""The ``undulate`` command: a thin layer that parses, calls the library and prints.
+
+Heavy modules (NumPy, Numba, xarray, matplotlib) are imported inside the commands so that
+``undulate --help`` answers at once.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import click
+
+GAIT_NAMES = ("sinusoid", "travelling-wave", "crawl", "crawl-sinusoid", "swim")
+
+
+class _Fail(click.ClickException):
+    """One clear line on stderr and exit status 2, no traceback."""
+
+    exit_code = 2
+
+    def show(self, file=None):
+        click.echo(f"undulate: error: {self.message}", err=True)
+
+
+def _run_guarded(fn):
+    """Turn the library's user-facing errors into one-line CLI failures."""
+    from .errors import UndulateError
+
+    try:
+        return fn()
+    except UndulateError as exc:
+        raise _Fail(str(exc)) from None
+    except OSError as exc:
+        raise _Fail(f"{exc.filename or ''}: {exc.strerror or exc}") from None
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="undulate")
+def main():
+    """undulate: undulatory locomotion at low Reynolds number.
+
+    At low Reynolds number a body's path is fixed by its sequence of shapes and by the
+    drag anisotropy K = c_perp / c_par of the medium. Typical uses:
+
+    \b
+      undulate simulate crawl --medium agar --json      # built-in C. elegans crawl
+      undulate simulate sinusoid --K 2 --out run.nc      # Gray–Hancock body, NetCDF out
+      undulate simulate --skeletons worm.wcon --K 10 --json   # predict a recorded path
+      undulate reproduce --out figures/                 # the review's figures
+
+    Every command has --help. Units are SI (m, s, Pa s) unless an option says otherwise.
+    """
+
+
+def _medium(K, c_par, c_perp, medium, viscosity, radius, drag_model, wavelength, length):
+    from . import media
+
+    given = [K is not None, c_par is not None or c_perp is not None, medium is not None,
+             viscosity is not None]
+    if sum(given) > 1:
+        raise _Fail("give only one of --K, --c-par/--c-perp, --medium, --viscosity")
+    if K is not None:
+        return media.ResistiveMedium.from_K(K)
+    if c_par is not None or c_perp is not None:
+        if c_par is None or c_perp is None:
+            raise _Fail("--c-par and --c-perp go together")
+        return media.ResistiveMedium(c_par, c_perp)
+    if viscosity is not None:
+        if radius is None:
+            raise _Fail("--viscosity needs --radius (body radius, m)")
+        if drag_model == "cox":
+            return media.ResistiveMedium.cox(viscosity, radius, length)
+        if wavelength is None:
+            raise _Fail(f"--drag-model {drag_model} needs --wavelength (m) for recordings")
+        build = {"lighthill": media.ResistiveMedium.lighthill,
+                 "gray-hancock": media.ResistiveMedium.gray_hancock}[drag_model]
+        return build(viscosity, radius, wavelength)
+    return media.PRESETS[medium or "water"]
+
+
+def _emit(summary: dict, as_json: bool):
+    if as_json:
+        click.echo(json.dumps(summary, indent=2))
+        return
+    for key, value in summary.items():
+        if isinstance(value, float):
+            value = f"{value:.6g}"
+        elif isinstance(value, list) and value and isinstance(value[0], float):
+            value = "[" + ", ".join(f"{v:.6g}" for v in value) + "]"
+        click.echo(f"{key:>36}: {value}")
+
+
+@main.command()
+@click.argument("gait", required=False, type=click.Choice(GAIT_NAMES))
+@click.option("--skeletons", type=click.Path(dir_okay=False),
+              help="Recorded skeletons (.npz, .csv, .wcon, .wcon.zip) instead of a gait.")
+@click.option("--K", "K", type=float, help="Drag ratio c_perp/c_par (any K > 0; c_par = 1 Pa s).")
+@click.option("--c-par", type=float, help="Tangential drag per unit length (Pa s).")
+@click.option("--c-perp", type=float, help="Normal drag per unit length (Pa s).")
+@click.option("--medium", type=click.Choice(["water", "agar"]),
+              help="Preset: water (Lighthill, C. elegans, K=1.59) or agar (K=40). Default water.")
+@click.option("--viscosity", type=float, help="Newtonian viscosity (Pa s); needs --radius.")
+@click.option("--radius", type=float, help="Body radius (m) for --viscosity.")
+@click.option("--drag-model", type=click.Choice(["lighthill", "cox", "gray-hancock"]),
+              default="lighthill", show_default=True,
+              help="Coefficients from viscosity and geometry.")
+@click.option("--wavelength", type=float,
+              help="Body wavelength along the body (m) for Lighthill/Gray–Hancock with recordings.")
+@click.option("--length", type=float, default=1e-3, show_default=True,
+              help="Body length of a built-in gait (m).")
+@click.option("--frequency", type=float, help="Undulation frequency of a gait (Hz).")
+@click.option("--cycles", type=float, default=2.0, show_default=True, help="Cycles to simulate.")
+@click.option("--frames-per-cycle", type=int, default=200, show_default=True)
+@click.option("--points", type=int, default=65, show_default=True, help="Points per body.")
+@click.option("--method", type=click.Choice(["exact", "relaxation"]), default="exact",
+              show_default=True, help="Exact linear solve or the literature's relaxation.")
+@click.option("--units", type=click.Choice(["m", "mm", "um", "px"]),
+              help="Coordinate units of a CSV file (default m).")
+@click.option("--pixel-size", type=float, help="Metres per pixel for files in px.")
+@click.option("--worm-id", help="Which id of a multi-worm WCON file.")
+@click.option("--out", type=click.Path(dir_okay=False), help="Write the result (.nc or .zarr).")
+@click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON (SI units).")
+def simulate(gait, skeletons, K, c_par, c_perp, medium, viscosity, radius, drag_model,
+             wavelength, length, frequency, cycles, frames_per_cycle, points, method, units,
+             pixel_size, worm_id, out, as_json):
+    """Find the force- and torque-free motion of a gait or of recorded skeletons.
+
+    GAIT is a built-in inextensible gait: sinusoid (Gray–Hancock lateral sinusoid, 1.5
+    waves, A/lambda = 0.05), travelling-wave (tangent-angle wave), crawl (C. elegans on
+    agar, wavelength growing toward the tail), crawl-sinusoid (its sinusoidal
+    idealisation) or swim (C. elegans in water, wave longer than the body).
+
+    With --skeletons, the recorded lab-frame shapes are split into body-frame shapes and
+    observed motion; the path predicted from the shapes alone is compared with the
+    observed one over the valid segments (gaps are never bridged).
+
+    The JSON summary has speed, mean_velocity, net_displacement, net_rotation,
+    v_prog_over_v_wave (null without a wave), residual_force, residual_torque,
+    body_length, and for recordings observed_displacement and predicted_displacement.
+    """
+
+    def run():
+        from . import analysis, gaits
+        from .io import read_recording, save_dataset
+
+        if (gait is None) == (skeletons is None):
+            raise _Fail("give a GAIT or --skeletons FILE (not both)")
+        if skeletons is not None:
+            rec = read_recording(skeletons, units=units, pixel_size=pixel_size, worm_id=worm_id)
+            for note in rec.notes:
+                click.echo(f"undulate: note: {note}", err=True)
+            med = _medium(K, c_par, c_perp, medium, viscosity, radius, drag_model, wavelength,
+                          _median_length(rec))
+            ds = analysis.predict_recording(rec, med, method=method)
+            summary = analysis.recording_summary(ds)
+        else:
+            default_f = 2.0 if gait == "swim" else 0.4 if gait.startswith("crawl") else 1.0
+            g = gaits.BUILTIN[gait](length, frequency or default_f, points)
+            med = _medium(K, c_par, c_perp, medium, viscosity, radius, drag_model,
+                          wavelength or g.body_wavelength, length)
+            ds, summary = analysis.simulate_gait(g, med, cycles, frames_per_cycle, method)
+            summary["gait"] = g.describe()
+        summary["medium"] = med.describe()
+        if out:
+            save_dataset(ds, out)
+            summary["output"] = out
+        _emit(summary, as_json)
+
+    _run_guarded(run)
+
+
+def _median_length(rec) -> float:
+    import numpy as np
+
+    from .geometry import body_length
+
+    rec.require_usable()
+    return float(np.median(body_length(rec.xy[rec.valid])))
+
+
+@main.command()
+@click.argument("names", nargs=-1)
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default="reproduce",
+              show_default=True, help="Folder for the PNG, SVG and CSV files.")
+@click.option("--list", "list_only", is_flag=True, help="List the figures and exit.")
+@click.option("--json", "as_json", is_flag=True, help="Print what was made as JSON.")
+def reproduce(names, out_dir, list_only, as_json):
+    """Reproduce the review's figures (PNG and SVG, with the numbers behind them as CSV).
+
+    NAMES picks figures (default: all); --list shows them.
+    """
+    from . import figures
+
+    known = figures.available()
+    if list_only:
+        for name in known:
+            click.echo(f"{name:>16}  {figures.load(name).TITLE}")
+        return
+    unknown = sorted(set(names) - set(known))
+    if unknown:
+        raise _Fail(f"unknown figure(s) {unknown}; known: {sorted(known)}")
+
+    def run():
+        from tqdm import tqdm
+
+        made = {}
+        chosen = list(names) or list(known)
+        for name in tqdm(chosen, desc="figures", unit="fig", file=sys.stderr,
+                         disable=not sys.stderr.isatty()):
+            made[name] = figures.load(name).make(out_dir)
+            if not as_json:
+                click.echo(f"{name}: {', '.join(made[name]['files'])}")
+        if as_json:
+            click.echo(json.dumps(made, indent=2))
+
+    _run_guarded(run)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

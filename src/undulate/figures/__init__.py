@@ -1,0 +1,25 @@
+"""Figures reproduced from the review (Cohen & Boyle, "Undulatory Locomotion").
+
+Each module here is one figure with ``TITLE`` and ``make(out_dir) -> dict``: it writes the
+picture (PNG and SVG) and the numbers behind it (CSV) into ``out_dir`` and returns a
+summary. ``undulate reproduce`` discovers the modules; adding a figure is adding a module.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+
+
+def available() -> dict:
+    """Figure modules by name (module name with underscores as dashes), not imported."""
+    return {
+        m.name.replace("_", "-"): m.name
+        for m in pkgutil.iter_modules(__path__)
+        if not m.name.startswith("_")
+    }
+
+
+def load(name: str):
+    """Import the figure module called ``name`` (as listed by :func:`available`)."""
+    return importlib.import_module(f"{__name__}.{available()[name]}")
