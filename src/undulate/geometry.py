@@ -100,7 +100,8 @@ def mean_forward_angle(points: np.ndarray) -> np.ndarray:
     point from tail to head, continuous across frames.
 
     This defines the body frame of a recording; it stays well defined for coiled shapes,
-    unlike the head–tail chord.
+    unlike the head–tail chord. A hairpin of exactly pi between two segments has no
+    unique unwrapped angle; such a frame gets one of the two branches.
     """
     theta = tangent_angles(points)
     seg = segment_lengths(points)
