@@ -23,5 +23,5 @@ def chain_from_angles(angles: np.ndarray, segment: float = 1.0) -> np.ndarray:
     """An exactly inextensible polyline: equal segments with tangent angles ``angles``
     ``(frames, segments)``; returns ``(frames, segments+1, 2)``."""
     steps = segment * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    zero = np.zeros(angles.shape[:-1] + (1, 2))
+    zero = np.zeros((*angles.shape[:-1], 1, 2))
     return np.concatenate([zero, np.cumsum(steps, axis=-2)], axis=-2)

@@ -33,14 +33,16 @@ def polylines(draw):
 def test_body_frame_split_is_exact_and_rigid_invariant(points, angle, dx, dy):
     body, poses = geometry.to_body_frame(points)
     np.testing.assert_allclose(geometry.apply_poses(poses, body), points, atol=1e-8)
-    moved = np.einsum("ij,fpj->fpi", geometry.rotation_matrix(angle), points) + [dx, dy]
+    moved = np.einsum("ij,fpj->fpi", geometry.rotation_matrix(angle), points) + np.array([dx, dy])
     body2, _ = geometry.to_body_frame(moved)
     np.testing.assert_allclose(body2, body, atol=1e-7)
 
 
 @settings(max_examples=60, deadline=None)
-@given(arrays(float, st.tuples(st.integers(1, 3), st.integers(2, 10), st.just(2)),
-              elements=finite), st.integers(2, 40))
+@given(
+    arrays(float, st.tuples(st.integers(1, 3), st.integers(2, 10), st.just(2)), elements=finite),
+    st.integers(2, 40),
+)
 def test_resampling_keeps_ends_and_spacing(points, n):
     lengths = geometry.body_length(points)
     assume((lengths > 1e-6).all())

@@ -28,8 +28,9 @@ def recording() -> Recording:
     return Recording(t, xy, source="synthetic")
 
 
-@pytest.mark.parametrize("writer, suffix", [(write_npz, ".npz"), (write_csv, ".csv"),
-                                            (write_wcon, ".wcon")])
+@pytest.mark.parametrize(
+    "writer, suffix", [(write_npz, ".npz"), (write_csv, ".csv"), (write_wcon, ".wcon")]
+)
 def test_round_trip(tmp_path, recording, writer, suffix):
     path = tmp_path / f"rec{suffix}"
     writer(path, recording)
@@ -48,7 +49,7 @@ def test_npz_units_and_pixels(tmp_path, recording):
     back = read_recording(tmp_path / "px.npz", pixel_size=5e-6)
     np.testing.assert_allclose(back.xy, recording.xy)
     np.savez(tmp_path / "ft.npz", t=recording.t, xy=recording.xy, units="ft")
-    with pytest.raises(FormatError, match="ft.npz: unknown length unit 'ft'"):
+    with pytest.raises(FormatError, match=r"ft\.npz: unknown length unit 'ft'"):
         read_recording(tmp_path / "ft.npz")
 
 
@@ -62,12 +63,14 @@ def test_wcon_zipped_and_chunked(tmp_path, recording):
     write_wcon(tmp_path / "a.wcon", recording)
     with zipfile.ZipFile(tmp_path / "a.wcon.zip", "w") as z:
         z.write(tmp_path / "a.wcon", "a.wcon")
-    np.testing.assert_allclose(read_recording(tmp_path / "a.wcon.zip").xy, recording.xy,
-                               atol=1e-15)
+    np.testing.assert_allclose(read_recording(tmp_path / "a.wcon.zip").xy, recording.xy, atol=1e-15)
     doc = json.loads((tmp_path / "a.wcon").read_text())
     rec = doc["data"][0]
-    first = {**doc, "data": [{**rec, "t": rec["t"][:3], "x": rec["x"][:3], "y": rec["y"][:3]}],
-             "files": {"current": "c1.wcon", "next": ["c2.wcon"]}}
+    first = {
+        **doc,
+        "data": [{**rec, "t": rec["t"][:3], "x": rec["x"][:3], "y": rec["y"][:3]}],
+        "files": {"current": "c1.wcon", "next": ["c2.wcon"]},
+    }
     second = {**doc, "data": [{**rec, "t": rec["t"][3:], "x": rec["x"][3:], "y": rec["y"][3:]}]}
     (tmp_path / "c1.wcon").write_text(json.dumps(first))
     (tmp_path / "c2.wcon").write_text(json.dumps(second))
@@ -76,9 +79,20 @@ def test_wcon_zipped_and_chunked(tmp_path, recording):
 
 
 def test_wcon_offsets_head_and_units(tmp_path):
-    doc = {"units": {"t": "ms", "x": "um", "y": "mm", "ox": "mm", "oy": "mm"},
-           "data": [{"id": "w", "t": [0, 40], "x": [[0, 100, 200], [0, 100, 200]],
-                     "y": [[0, 0, 0], [0, 0.1, 0]], "ox": [1, 2], "oy": 0, "head": "R"}]}
+    doc = {
+        "units": {"t": "ms", "x": "um", "y": "mm", "ox": "mm", "oy": "mm"},
+        "data": [
+            {
+                "id": "w",
+                "t": [0, 40],
+                "x": [[0, 100, 200], [0, 100, 200]],
+                "y": [[0, 0, 0], [0, 0.1, 0]],
+                "ox": [1, 2],
+                "oy": 0,
+                "head": "R",
+            }
+        ],
+    }
     (tmp_path / "o.wcon").write_text(json.dumps(doc))
     r = read_recording(tmp_path / "o.wcon")
     np.testing.assert_allclose(r.t, [0, 0.04])
@@ -95,17 +109,28 @@ def test_wcon_offsets_head_and_units(tmp_path):
         ('{"units": {"t": "s", "x": "mm"}, "data": []}', "'y'"),
         ('{"units": {"t": "fortnight", "x": "mm", "y": "mm"}, "data": []}', "time unit"),
         ('{"units": {"t": "s", "x": "mm", "y": "mm"}}', "'data'"),
-        ('{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": [{"id": "1", "t": [0]}]}',
-         "'x'"),
-        ('{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '
-         '[{"id": "1", "t": [0, 1], "x": [[1, 2]], "y": [[1, 2]]}]}', "2 times"),
-        ('{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '
-         '[{"id": "1", "t": [0], "x": [[1, 2]], "y": [[1, 2, 3]]}]}', "x has 2 points"),
-        ('{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '
-         '[{"id": "1", "t": [0], "x": [["a", 2]], "y": [[1, 2]]}]}', "non-numeric"),
-        ('{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '
-         '[{"id": "1", "t": [0], "x": [[1, 2]], "y": [[1, 2]]},'
-         ' {"id": "1", "t": [0], "x": [[1, 3]], "y": [[1, 2]]}]}', "two different"),
+        ('{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": [{"id": "1", "t": [0]}]}', "'x'"),
+        (
+            '{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '
+            '[{"id": "1", "t": [0, 1], "x": [[1, 2]], "y": [[1, 2]]}]}',
+            "2 times",
+        ),
+        (
+            '{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '
+            '[{"id": "1", "t": [0], "x": [[1, 2]], "y": [[1, 2, 3]]}]}',
+            "x has 2 points",
+        ),
+        (
+            '{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '
+            '[{"id": "1", "t": [0], "x": [["a", 2]], "y": [[1, 2]]}]}',
+            "non-numeric",
+        ),
+        (
+            '{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '
+            '[{"id": "1", "t": [0], "x": [[1, 2]], "y": [[1, 2]]},'
+            ' {"id": "1", "t": [0], "x": [[1, 3]], "y": [[1, 2]]}]}',
+            "two different",
+        ),
         ("[1, 2]", "JSON object"),
     ],
 )
@@ -158,7 +183,7 @@ def test_recording_rejects_bad_time_and_reports_partial_frames():
 
 def test_unusable_recordings_are_named():
     one_point = Recording([0, 1], np.zeros((2, 1, 2)), source="c.wcon")
-    with pytest.raises(InputError, match="c.wcon: 1 point"):
+    with pytest.raises(InputError, match=r"c\.wcon: 1 point"):
         one_point.require_usable()
     empty = Recording([0, 1], np.full((2, 5, 2), np.nan), source="e.npz")
     with pytest.raises(InputError, match="no valid frame"):
@@ -169,6 +194,7 @@ def test_unusable_recordings_are_named():
 
 
 # --- real recordings -------------------------------------------------------------------
+
 
 def test_tierpsy_offfood_wcon(data_dir):
     r = read_recording(data_dir / "tierpsy_wcon" / "ocr-3_offfood_example.wcon")

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import chain_from_angles
 
+from conftest import chain_from_angles
 from undulate import gaits, geometry, theory
 from undulate.analysis import simulate_gait
 from undulate.bodies import filament, spheres
@@ -41,10 +41,12 @@ def test_residual_is_measured_not_assumed():
     from undulate.solver import kernels
 
     forces = np.zeros((0, 1, 2))
-    out = kernels.element_steps(els.positions, els.displacements, els.tangents, els.a, els.n,
-                                forces)
-    out_w = kernels.element_steps(wrong.positions, els.displacements, els.tangents, els.a,
-                                  els.n, forces)
+    out = kernels.element_steps(
+        els.positions, els.displacements, els.tangents, els.a, els.n, forces
+    )
+    out_w = kernels.element_steps(
+        wrong.positions, els.displacements, els.tangents, els.a, els.n, forces
+    )
     assert not np.allclose(out[:, :3], out_w[:, :3])
 
 
@@ -161,18 +163,19 @@ def test_relaxation_agrees_with_the_exact_solver(K):
 def test_relaxation_reports_non_convergence():
     gait = gaits.celegans_crawl(n_points=17)
     with pytest.raises(ParameterError, match="did not converge"):
-        solve_shapes(gait.shapes(gait.times(0.2, 10)), AGAR, method="relaxation",
-                     max_iterations=3)
+        solve_shapes(gait.shapes(gait.times(0.2, 10)), AGAR, method="relaxation", max_iterations=3)
 
 
 def test_numpy_path_and_generic_elements_agree_with_the_fused_kernel():
     gait = gaits.celegans_swim(n_points=33)
     shapes = gait.shapes(gait.times(0.5, 30))
     fused = solve_shapes(shapes, WATER).twists
-    np.testing.assert_allclose(solve_shapes(shapes, WATER, method="numpy").twists, fused,
-                               rtol=1e-9, atol=1e-18)
-    np.testing.assert_allclose(solve_elements(filament(shapes, WATER)).twists, fused,
-                               rtol=1e-9, atol=1e-18)
+    np.testing.assert_allclose(
+        solve_shapes(shapes, WATER, method="numpy").twists, fused, rtol=1e-9, atol=1e-18
+    )
+    np.testing.assert_allclose(
+        solve_elements(filament(shapes, WATER)).twists, fused, rtol=1e-9, atol=1e-18
+    )
 
 
 def test_composite_of_a_filament_and_spheres_is_force_free():

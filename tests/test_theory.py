@@ -33,16 +33,19 @@ def test_sine_mean_sin2_matches_quadrature():
         slope = 2 * np.pi * aw * np.cos(2 * np.pi * x)
         ds = np.sqrt(1 + slope**2)
         s2 = slope**2 / (1 + slope**2)
-        assert theory.sine_mean_sin2(aw) == pytest.approx(np.trapezoid(s2 * ds, x) /
-                                                          np.trapezoid(ds, x), rel=1e-8)
-        assert theory.sine_arclength_per_wavelength(aw) == pytest.approx(np.trapezoid(ds, x),
-                                                                         rel=1e-8)
+        assert theory.sine_mean_sin2(aw) == pytest.approx(
+            np.trapezoid(s2 * ds, x) / np.trapezoid(ds, x), rel=1e-8
+        )
+        assert theory.sine_arclength_per_wavelength(aw) == pytest.approx(
+            np.trapezoid(ds, x), rel=1e-8
+        )
 
 
 def test_gray_hancock_is_exact_for_a_zigzag():
     B = 0.3
-    assert theory.gray_hancock_slip_ratio(5.0, np.sqrt(B / (2 * np.pi**2)), 1.0) == \
-        pytest.approx(theory.infinite_wave_slip_ratio(5.0, B / (1 + B)))
+    assert theory.gray_hancock_slip_ratio(5.0, np.sqrt(B / (2 * np.pi**2)), 1.0) == pytest.approx(
+        theory.infinite_wave_slip_ratio(5.0, B / (1 + B))
+    )
 
 
 def test_drag_coefficients_for_c_elegans():

@@ -92,8 +92,11 @@ def predict_recording(recording, medium: ResistiveMedium, method: str = "exact")
     res_t = np.full(F, np.nan)
     for i, seg in enumerate(recording.segments()):
         try:
-            lab = geometry.as_curves(recording.xy[seg], f"{recording.source} frames "
-                                     f"{seg.start}-{seg.stop - 1}", min_points=3)
+            lab = geometry.as_curves(
+                recording.xy[seg],
+                f"{recording.source} frames {seg.start}-{seg.stop - 1}",
+                min_points=3,
+            )
             body, observed = geometry.to_body_frame(lab)
             sol = solve_shapes(body, medium, method=method)
         except InputError as exc:
@@ -102,8 +105,8 @@ def predict_recording(recording, medium: ResistiveMedium, method: str = "exact")
         pred_pts[seg] = geometry.apply_poses(poses, body)
         pred_theta[seg], obs_theta[seg] = poses[:, 2], observed[:, 2]
         seg_index[seg] = i
-        res_f[seg.start:seg.stop - 1] = sol.residual_force
-        res_t[seg.start:seg.stop - 1] = sol.residual_torque
+        res_f[seg.start : seg.stop - 1] = sol.residual_force
+        res_t[seg.start : seg.stop - 1] = sol.residual_torque
     valid = seg_index >= 0
     obs_c = np.full((F, 2), np.nan)
     pred_c = np.full((F, 2), np.nan)
@@ -122,8 +125,14 @@ def predict_recording(recording, medium: ResistiveMedium, method: str = "exact")
             "residual_torque": ("time", res_t),
         },
         coords={"time": ("time", recording.t, {"units": "s"}), "space": ["x", "y"]},
-        attrs={"source": recording.source, "K": medium.K, "c_par": medium.c_par,
-               "c_perp": medium.c_perp, "medium": medium.name, "method": method},
+        attrs={
+            "source": recording.source,
+            "K": medium.K,
+            "c_par": medium.c_par,
+            "c_perp": medium.c_perp,
+            "medium": medium.name,
+            "method": method,
+        },
     )
     return ds
 
@@ -178,14 +187,20 @@ def recording_summary(ds) -> dict:
     }
 
 
-def simulate_gait(gait, medium: ResistiveMedium, cycles: float = 2.0,
-                  frames_per_cycle: int = 200, method: str = "exact"):
+def simulate_gait(
+    gait,
+    medium: ResistiveMedium,
+    cycles: float = 2.0,
+    frames_per_cycle: int = 200,
+    method: str = "exact",
+):
     """Simulate a built-in or user gait for whole cycles; returns ``(dataset, summary)``."""
     from .solver import simulate
 
     t = gait.times(cycles, frames_per_cycle)
-    ds = simulate(gait.shapes(t), medium, time=t, method=method,
-                  attrs={"gait": type(gait).__name__})
+    ds = simulate(
+        gait.shapes(t), medium, time=t, method=method, attrs={"gait": type(gait).__name__}
+    )
     return ds, motion_summary(ds, gait.wave_speed)
 
 

@@ -37,7 +37,10 @@ class DragElements:
         if other.steps != self.steps:
             raise InputError(f"cannot combine bodies with {self.steps} and {other.steps} steps")
         return DragElements(
-            *(np.concatenate([x, y], axis=1) for x, y in zip(self._fields(), other._fields()))
+            *(
+                np.concatenate([x, y], axis=1)
+                for x, y in zip(self._fields(), other._fields(), strict=True)
+            )
         )
 
     def _fields(self):

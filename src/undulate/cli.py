@@ -56,8 +56,12 @@ def main():
 def _medium(K, c_par, c_perp, medium, viscosity, radius, drag_model, wavelength, length):
     from . import media
 
-    given = [K is not None, c_par is not None or c_perp is not None, medium is not None,
-             viscosity is not None]
+    given = [
+        K is not None,
+        c_par is not None or c_perp is not None,
+        medium is not None,
+        viscosity is not None,
+    ]
     if sum(given) > 1:
         raise _Fail("give only one of --K, --c-par/--c-perp, --medium, --viscosity")
     if K is not None:
@@ -73,8 +77,10 @@ def _medium(K, c_par, c_perp, medium, viscosity, radius, drag_model, wavelength,
             return media.ResistiveMedium.cox(viscosity, radius, length)
         if wavelength is None:
             raise _Fail(f"--drag-model {drag_model} needs --wavelength (m) for recordings")
-        build = {"lighthill": media.ResistiveMedium.lighthill,
-                 "gray-hancock": media.ResistiveMedium.gray_hancock}[drag_model]
+        build = {
+            "lighthill": media.ResistiveMedium.lighthill,
+            "gray-hancock": media.ResistiveMedium.gray_hancock,
+        }[drag_model]
         return build(viscosity, radius, wavelength)
     return media.PRESETS[medium or "water"]
 
@@ -93,37 +99,83 @@ def _emit(summary: dict, as_json: bool):
 
 @main.command()
 @click.argument("gait", required=False, type=click.Choice(GAIT_NAMES))
-@click.option("--skeletons", type=click.Path(dir_okay=False),
-              help="Recorded skeletons (.npz, .csv, .wcon, .wcon.zip) instead of a gait.")
+@click.option(
+    "--skeletons",
+    type=click.Path(dir_okay=False),
+    help="Recorded skeletons (.npz, .csv, .wcon, .wcon.zip) instead of a gait.",
+)
 @click.option("--K", "K", type=float, help="Drag ratio c_perp/c_par (any K > 0; c_par = 1 Pa s).")
 @click.option("--c-par", type=float, help="Tangential drag per unit length (Pa s).")
 @click.option("--c-perp", type=float, help="Normal drag per unit length (Pa s).")
-@click.option("--medium", type=click.Choice(["water", "agar"]),
-              help="Preset: water (Lighthill, C. elegans, K=1.59) or agar (K=40). Default water.")
+@click.option(
+    "--medium",
+    type=click.Choice(["water", "agar"]),
+    help="Preset: water (Lighthill, C. elegans, K=1.59) or agar (K=40). Default water.",
+)
 @click.option("--viscosity", type=float, help="Newtonian viscosity (Pa s); needs --radius.")
 @click.option("--radius", type=float, help="Body radius (m) for --viscosity.")
-@click.option("--drag-model", type=click.Choice(["lighthill", "cox", "gray-hancock"]),
-              default="lighthill", show_default=True,
-              help="Coefficients from viscosity and geometry.")
-@click.option("--wavelength", type=float,
-              help="Body wavelength along the body (m) for Lighthill/Gray–Hancock with recordings.")
-@click.option("--length", type=float, default=1e-3, show_default=True,
-              help="Body length of a built-in gait (m).")
+@click.option(
+    "--drag-model",
+    type=click.Choice(["lighthill", "cox", "gray-hancock"]),
+    default="lighthill",
+    show_default=True,
+    help="Coefficients from viscosity and geometry.",
+)
+@click.option(
+    "--wavelength",
+    type=float,
+    help="Body wavelength along the body (m) for Lighthill/Gray–Hancock with recordings.",
+)
+@click.option(
+    "--length",
+    type=float,
+    default=1e-3,
+    show_default=True,
+    help="Body length of a built-in gait (m).",
+)
 @click.option("--frequency", type=float, help="Undulation frequency of a gait (Hz).")
 @click.option("--cycles", type=float, default=2.0, show_default=True, help="Cycles to simulate.")
 @click.option("--frames-per-cycle", type=int, default=200, show_default=True)
 @click.option("--points", type=int, default=65, show_default=True, help="Points per body.")
-@click.option("--method", type=click.Choice(["exact", "relaxation"]), default="exact",
-              show_default=True, help="Exact linear solve or the literature's relaxation.")
-@click.option("--units", type=click.Choice(["m", "mm", "um", "px"]),
-              help="Coordinate units of a CSV file (default m).")
+@click.option(
+    "--method",
+    type=click.Choice(["exact", "relaxation"]),
+    default="exact",
+    show_default=True,
+    help="Exact linear solve or the literature's relaxation.",
+)
+@click.option(
+    "--units",
+    type=click.Choice(["m", "mm", "um", "px"]),
+    help="Coordinate units of a CSV file (default m).",
+)
 @click.option("--pixel-size", type=float, help="Metres per pixel for files in px.")
 @click.option("--worm-id", help="Which id of a multi-worm WCON file.")
 @click.option("--out", type=click.Path(dir_okay=False), help="Write the result (.nc or .zarr).")
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON (SI units).")
-def simulate(gait, skeletons, K, c_par, c_perp, medium, viscosity, radius, drag_model,
-             wavelength, length, frequency, cycles, frames_per_cycle, points, method, units,
-             pixel_size, worm_id, out, as_json):
+def simulate(
+    gait,
+    skeletons,
+    K,
+    c_par,
+    c_perp,
+    medium,
+    viscosity,
+    radius,
+    drag_model,
+    wavelength,
+    length,
+    frequency,
+    cycles,
+    frames_per_cycle,
+    points,
+    method,
+    units,
+    pixel_size,
+    worm_id,
+    out,
+    as_json,
+):
     """Find the force- and torque-free motion of a gait or of recorded skeletons.
 
     GAIT is a built-in inextensible gait: sinusoid (Gray–Hancock lateral sinusoid, 1.5
@@ -150,15 +202,33 @@ def simulate(gait, skeletons, K, c_par, c_perp, medium, viscosity, radius, drag_
             rec = read_recording(skeletons, units=units, pixel_size=pixel_size, worm_id=worm_id)
             for note in rec.notes:
                 click.echo(f"undulate: note: {note}", err=True)
-            med = _medium(K, c_par, c_perp, medium, viscosity, radius, drag_model, wavelength,
-                          _median_length(rec))
+            med = _medium(
+                K,
+                c_par,
+                c_perp,
+                medium,
+                viscosity,
+                radius,
+                drag_model,
+                wavelength,
+                _median_length(rec),
+            )
             ds = analysis.predict_recording(rec, med, method=method)
             summary = analysis.recording_summary(ds)
         else:
             default_f = 2.0 if gait == "swim" else 0.4 if gait.startswith("crawl") else 1.0
             g = gaits.BUILTIN[gait](length, frequency or default_f, points)
-            med = _medium(K, c_par, c_perp, medium, viscosity, radius, drag_model,
-                          wavelength or g.body_wavelength, length)
+            med = _medium(
+                K,
+                c_par,
+                c_perp,
+                medium,
+                viscosity,
+                radius,
+                drag_model,
+                wavelength or g.body_wavelength,
+                length,
+            )
             ds, summary = analysis.simulate_gait(g, med, cycles, frames_per_cycle, method)
             summary["gait"] = g.describe()
         summary["medium"] = med.describe()
@@ -181,8 +251,14 @@ def _median_length(rec) -> float:
 
 @main.command()
 @click.argument("names", nargs=-1)
-@click.option("--out", "out_dir", type=click.Path(file_okay=False), default="reproduce",
-              show_default=True, help="Folder for the PNG, SVG and CSV files.")
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    default="reproduce",
+    show_default=True,
+    help="Folder for the PNG, SVG and CSV files.",
+)
 @click.option("--list", "list_only", is_flag=True, help="List the figures and exit.")
 @click.option("--json", "as_json", is_flag=True, help="Print what was made as JSON.")
 def reproduce(names, out_dir, list_only, as_json):
@@ -206,8 +282,9 @@ def reproduce(names, out_dir, list_only, as_json):
 
         made = {}
         chosen = list(names) or list(known)
-        for name in tqdm(chosen, desc="figures", unit="fig", file=sys.stderr,
-                         disable=not sys.stderr.isatty()):
+        for name in tqdm(
+            chosen, desc="figures", unit="fig", file=sys.stderr, disable=not sys.stderr.isatty()
+        ):
             made[name] = figures.load(name).make(out_dir)
             if not as_json:
                 click.echo(f"{name}: {', '.join(made[name]['files'])}")

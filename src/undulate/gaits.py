@@ -123,7 +123,9 @@ class LateralSinusoid(Gait):
     def arclength_per_wavelength(self) -> float:
         from .theory import sine_arclength_per_wavelength
 
-        return float(sine_arclength_per_wavelength(self.amplitude / self.wavelength)) * self.wavelength
+        return (
+            float(sine_arclength_per_wavelength(self.amplitude / self.wavelength)) * self.wavelength
+        )
 
     def _x_of_sigma(self, sigma: np.ndarray) -> np.ndarray:
         from scipy.special import ellipeinc
@@ -139,8 +141,10 @@ class LateralSinusoid(Gait):
         return x
 
     def raw_shapes(self, t):
-        sigma = self.length - self.arclength[None, :] + (
-            self.frequency * self.arclength_per_wavelength * np.asarray(t)[:, None]
+        sigma = (
+            self.length
+            - self.arclength[None, :]
+            + (self.frequency * self.arclength_per_wavelength * np.asarray(t)[:, None])
         )
         x = self._x_of_sigma(sigma)
         y = self.amplitude * np.sin(2 * np.pi * x / self.wavelength)
@@ -184,7 +188,7 @@ class TangentAngleGait(Gait):
     def raw_shapes(self, t):
         t = np.asarray(t, dtype=float)[:, None, None]
         pts = points_from_tangent_angle(lambda s: self._theta_at(s[None], t), self.arclength)
-        return np.broadcast_to(pts, (t.shape[0],) + pts.shape[-2:])
+        return np.broadcast_to(pts, (t.shape[0], *pts.shape[-2:]))
 
     @property
     def body_wavelength(self) -> float | None:
@@ -203,8 +207,9 @@ class TangentAngleGait(Gait):
         return super().describe() | {"waves_on_body": self.waves_on_body}
 
 
-def travelling_wave(theta_amplitude=1.0, waves_on_body=1.0, length=1.0, frequency=1.0,
-                    n_points=65) -> TangentAngleGait:
+def travelling_wave(
+    theta_amplitude=1.0, waves_on_body=1.0, length=1.0, frequency=1.0, n_points=65
+) -> TangentAngleGait:
     """Tangent-angle travelling wave ``theta = theta0 sin(2 pi (s/Lambda - f t))`` running
     head to tail, Lambda = L / waves_on_body (arclength wavelength)."""
     require_positive("theta_amplitude", theta_amplitude)
@@ -216,8 +221,14 @@ def travelling_wave(theta_amplitude=1.0, waves_on_body=1.0, length=1.0, frequenc
     return TangentAngleGait(length, n_points, frequency, theta=theta, waves_on_body=waves_on_body)
 
 
-def celegans_crawl(length=1e-3, frequency=0.4, n_points=65, waves_on_body=1.5,
-                   tail_wavelength_ratio=1.6, theta_amplitude=0.9) -> TangentAngleGait:
+def celegans_crawl(
+    length=1e-3,
+    frequency=0.4,
+    n_points=65,
+    waves_on_body=1.5,
+    tail_wavelength_ratio=1.6,
+    theta_amplitude=0.9,
+) -> TangentAngleGait:
     """C. elegans crawling on agar: about 1.5 waves on the body, the local wavelength growing
     linearly from head to tail by ``tail_wavelength_ratio``.
 
@@ -242,8 +253,14 @@ def celegans_crawl(length=1e-3, frequency=0.4, n_points=65, waves_on_body=1.5,
     return TangentAngleGait(length, n_points, frequency, theta=theta, waves_on_body=waves_on_body)
 
 
-def celegans_swim(length=1e-3, frequency=2.0, n_points=65, wavelength_over_length=1.5,
-                  theta_amplitude=1.1, tail_amplitude_ratio=0.65) -> TangentAngleGait:
+def celegans_swim(
+    length=1e-3,
+    frequency=2.0,
+    n_points=65,
+    wavelength_over_length=1.5,
+    theta_amplitude=1.1,
+    tail_amplitude_ratio=0.65,
+) -> TangentAngleGait:
     """C. elegans swimming in buffer: a wave longer than the body (about 1.5 L), about
     2 Hz, tangent-angle amplitude decaying linearly toward the tail (Sznitman et al. 2010,
     Fang-Yen et al. 2010; references.md §5)."""
@@ -255,20 +272,23 @@ def celegans_swim(length=1e-3, frequency=2.0, n_points=65, wavelength_over_lengt
         envelope = 1.0 + (tail_amplitude_ratio - 1.0) * s / length
         return theta_amplitude * envelope * np.sin(2 * np.pi * (s / lam - frequency * t))
 
-    return TangentAngleGait(length, n_points, frequency, theta=theta,
-                            waves_on_body=1.0 / wavelength_over_length)
+    return TangentAngleGait(
+        length, n_points, frequency, theta=theta, waves_on_body=1.0 / wavelength_over_length
+    )
 
 
-def celegans_crawl_idealised(length=1e-3, frequency=0.4, n_points=65, waves_on_body=1.5,
-                             amplitude_over_wavelength=0.12) -> LateralSinusoid:
+def celegans_crawl_idealised(
+    length=1e-3, frequency=0.4, n_points=65, waves_on_body=1.5, amplitude_over_wavelength=0.12
+) -> LateralSinusoid:
     """The sinusoidal idealisation of the crawl: a lateral sinusoid with 1.5 arclength
     wavelengths on the body (Gray–Hancock's assumptions, Cohen & Boyle's panel B)."""
     from .theory import sine_arclength_per_wavelength
 
     ratio = float(sine_arclength_per_wavelength(amplitude_over_wavelength))
     wavelength = length / waves_on_body / ratio
-    return LateralSinusoid(length, n_points, frequency, amplitude_over_wavelength * wavelength,
-                           wavelength)
+    return LateralSinusoid(
+        length, n_points, frequency, amplitude_over_wavelength * wavelength, wavelength
+    )
 
 
 #: Built-in gaits by CLI name: factories taking length (m), frequency (Hz) and n_points.

@@ -31,14 +31,29 @@ def as_curves(points, name: str = "points", min_points: int = 2) -> np.ndarray:
         raise InputError(f"{name} has no frames")
     if arr.shape[1] < min_points:
         raise InputError(f"{name} has {arr.shape[1]} point(s) per skeleton; need >= {min_points}")
-    bad = ~np.isfinite(arr).all(axis=(1, 2))
-    if bad.any():
+    if not np.isfinite(arr).all():
+        bad = ~np.isfinite(arr).all(axis=(1, 2))
         raise InputError(f"{name}: non-finite coordinates in frame {int(np.argmax(bad))}")
-    lengths = segment_lengths(arr).sum(axis=1)
-    zero = lengths <= 1e-300
-    if zero.any():
-        raise InputError(f"{name}: zero-length body in frame {int(np.argmax(zero))}")
+    zero = _first_zero_length_frame(np.ascontiguousarray(arr))
+    if zero >= 0:
+        raise InputError(f"{name}: zero-length body in frame {zero}")
     return arr
+
+
+@njit(cache=True)
+def _first_zero_length_frame(points) -> int:
+    """Index of the first frame whose polyline has zero length, or -1 (no temporaries)."""
+    for f in range(points.shape[0]):
+        total = 0.0
+        for i in range(1, points.shape[1]):
+            acc = 0.0
+            for k in range(points.shape[2]):
+                d = points[f, i, k] - points[f, i - 1, k]
+                acc += d * d
+            total += np.sqrt(acc)
+        if not total > 1e-300:
+            return f
+    return -1
 
 
 def segment_lengths(points: np.ndarray) -> np.ndarray:
@@ -49,7 +64,7 @@ def segment_lengths(points: np.ndarray) -> np.ndarray:
 def cumulative_arclength(points: np.ndarray) -> np.ndarray:
     """Arclength from the head at each point, ``(..., points)``, starting at 0."""
     seg = segment_lengths(points)
-    zeros = np.zeros(seg.shape[:-1] + (1,))
+    zeros = np.zeros((*seg.shape[:-1], 1))
     return np.concatenate([zeros, np.cumsum(seg, axis=-1)], axis=-1)
 
 
@@ -173,7 +188,7 @@ def points_from_tangent_angle(theta, s_nodes: np.ndarray) -> np.ndarray:
     dx = (np.cos(th) * h).sum(axis=-1)
     dy = (np.sin(th) * h).sum(axis=-1)
     steps = np.stack([dx, dy], axis=-1)
-    zero = np.zeros(steps.shape[:-2] + (1, 2))
+    zero = np.zeros((*steps.shape[:-2], 1, 2))
     return np.concatenate([zero, np.cumsum(steps, axis=-2)], axis=-2)
 
 

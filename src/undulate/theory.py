@@ -22,7 +22,12 @@ def stokes_drag_coefficient(viscosity: float, radius: float) -> float:
 
 def stokes_rotational_drag(viscosity: float, radius: float) -> float:
     """Rotational Stokes drag of a sphere, T = 8 pi mu a^3 Omega: returns 8 pi mu a^3 (N m s)."""
-    return 8 * np.pi * require_positive("viscosity", viscosity) * require_positive("radius", radius) ** 3
+    return (
+        8
+        * np.pi
+        * require_positive("viscosity", viscosity)
+        * require_positive("radius", radius) ** 3
+    )
 
 
 def _log_ratio(name: str, numerator: float, radius: float) -> float:

@@ -22,7 +22,7 @@ def make(out_dir, cycles: float = 3.0) -> dict:
     gait = travelling_wave(theta_amplitude=0.8, waves_on_body=1.5, length=1.0, n_points=81)
     fig, axes = plt.subplots(len(K_VALUES), 1, figsize=(7, 6), sharex=True)
     rows = []
-    for ax, K in zip(axes, K_VALUES):
+    for ax, K in zip(axes, K_VALUES, strict=True):
         ds, summary = simulate_gait(gait, ResistiveMedium.from_K(K), cycles, 120)
         lab = ds["lab_points"].values
         for i in np.linspace(0, 0.85 * (lab.shape[0] - 1), 6).astype(int):
@@ -36,12 +36,18 @@ def make(out_dir, cycles: float = 3.0) -> dict:
         ax.set_aspect("equal")
         ax.set_ylabel("y / L")
         rows.append([K, ratio, *summary["net_displacement"], summary["residual_force"]])
-    axes[0].annotate("wave runs head (dot) to tail", xy=(0.02, 0.85), xycoords="axes fraction",
-                     fontsize=8)
+    axes[0].annotate(
+        "wave runs head (dot) to tail", xy=(0.02, 0.85), xycoords="axes fraction", fontsize=8
+    )
     axes[-1].set_xlabel("x / L")
     axes[0].legend(loc="upper right", fontsize=8)
     paths = save_figure(fig, out_dir, "effect_of_k")
-    paths.append(save_table(out_dir, "effect_of_k",
-                            ["K", "v_prog_over_v_wave", "dx_over_L", "dy_over_L",
-                             "max_residual_force"], rows))
+    paths.append(
+        save_table(
+            out_dir,
+            "effect_of_k",
+            ["K", "v_prog_over_v_wave", "dx_over_L", "dy_over_L", "max_residual_force"],
+            rows,
+        )
+    )
     return {"files": paths, "v_prog_over_v_wave": {str(r[0]): r[1] for r in rows}}

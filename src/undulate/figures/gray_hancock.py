@@ -25,8 +25,11 @@ def panels():
     """(label, description, gait) of the four panels, body length 1 mm."""
     L = 1e-3
     return [
-        ("A", "low-amplitude sinusoid, 5 waves on body",
-         gaits.LateralSinusoid(L, 161, 1.0, amplitude=0.05 * L / 5, wavelength=L / 5)),
+        (
+            "A",
+            "low-amplitude sinusoid, 5 waves on body",
+            gaits.LateralSinusoid(L, 161, 1.0, amplitude=0.05 * L / 5, wavelength=L / 5),
+        ),
         ("B", "sinusoidal idealised crawl", gaits.celegans_crawl_idealised(L, n_points=81)),
         ("C", "realistic crawl (wavelength grows to tail)", gaits.celegans_crawl(L, n_points=81)),
         ("D", "realistic swim (wavelength > body)", gaits.celegans_swim(L, n_points=81)),
@@ -37,7 +40,7 @@ def make(out_dir, cycles: float = 2.0, frames_per_cycle: int = 160) -> dict:
     plt = pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(9, 7), sharex=True)
     rows, errors = [], {}
-    for ax, (label, text, gait) in zip(axes.flat, panels()):
+    for ax, (label, text, gait) in zip(axes.flat, panels(), strict=True):
         shapes = gait.shapes(gait.times(1.0, 64))
         amp, lam = apparent_wave_amplitude(shapes), gait.wavelength_x
         s2 = mean_sin2_tangent(shapes)
@@ -49,24 +52,45 @@ def make(out_dir, cycles: float = 2.0, frames_per_cycle: int = 160) -> dict:
         gh = theory.gray_hancock_slip_ratio(K_VALUES, amp, lam)
         exact = theory.infinite_wave_slip_ratio(K_VALUES, s2)
         k_fine = np.geomspace(1.0, 100.0, 200)
-        ax.semilogx(k_fine, theory.gray_hancock_slip_ratio(k_fine, amp, lam), "k-",
-                    label="Gray–Hancock")
-        ax.semilogx(k_fine, theory.infinite_wave_slip_ratio(k_fine, s2), "b--",
-                    label="exact RFT, infinite body")
+        ax.semilogx(
+            k_fine, theory.gray_hancock_slip_ratio(k_fine, amp, lam), "k-", label="Gray–Hancock"
+        )
+        ax.semilogx(
+            k_fine,
+            theory.infinite_wave_slip_ratio(k_fine, s2),
+            "b--",
+            label="exact RFT, infinite body",
+        )
         ax.semilogx(K_VALUES, sim, "ro", ms=4, label="simulation (finite body)")
         rel = np.abs(sim - gh) / sim
         errors[label] = float(rel.max())
-        ax.set_title(f"({label}) {text}\nA/λ = {amp / lam:.3f}, max |sim−GH|/sim = {rel.max():.1%}",
-                     fontsize=9)
+        ax.set_title(
+            f"({label}) {text}\nA/λ = {amp / lam:.3f}, max |sim−GH|/sim = {rel.max():.1%}",
+            fontsize=9,
+        )
         ax.set_ylim(0, 1.05)
-        rows += [[label, K, s, g, e, amp, lam] for K, s, g, e in zip(K_VALUES, sim, gh, exact)]
+        for K, s, g, e in zip(K_VALUES, sim, gh, exact, strict=True):
+            rows.append([label, K, s, g, e, amp, lam])
     for ax in axes[1]:
         ax.set_xlabel("K = c_perp / c_par")
     for ax in axes[:, 0]:
         ax.set_ylabel("v_slip / v_wave")
     axes[0, 0].legend(fontsize=8)
     paths = save_figure(fig, out_dir, "gray_hancock")
-    paths.append(save_table(out_dir, "gray_hancock",
-                            ["panel", "K", "slip_simulated", "slip_gray_hancock",
-                             "slip_exact_infinite", "amplitude_m", "wavelength_x_m"], rows))
+    paths.append(
+        save_table(
+            out_dir,
+            "gray_hancock",
+            [
+                "panel",
+                "K",
+                "slip_simulated",
+                "slip_gray_hancock",
+                "slip_exact_infinite",
+                "amplitude_m",
+                "wavelength_x_m",
+            ],
+            rows,
+        )
+    )
     return {"files": paths, "max_relative_error_vs_gray_hancock": errors}

@@ -26,8 +26,9 @@ __all__ = [
 ]
 
 
-def read_recording(path, *, units: str | None = None, pixel_size: float | None = None,
-                   worm_id: str | None = None) -> Recording:
+def read_recording(
+    path, *, units: str | None = None, pixel_size: float | None = None, worm_id: str | None = None
+) -> Recording:
     """Read skeletons from NPZ, CSV or WCON (``.wcon``, ``.wcon.zip``, ``.json``) by extension.
 
     ``units`` applies to CSV (default m); NPZ and WCON carry their own. ``pixel_size`` is

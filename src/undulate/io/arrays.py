@@ -37,8 +37,7 @@ def read_npz(path, pixel_size: float | None = None) -> Recording:
     if xy.ndim != 3 or xy.shape[-1] != 2:
         raise FormatError(path, f"xy must have shape (frames, points, 2), got {xy.shape}")
     scale = length_scale(units, path, pixel_size, what="xy")
-    return Recording(t, xy.astype(float) * scale, source=str(path),
-                     metadata={"units": units})
+    return Recording(t, xy.astype(float) * scale, source=str(path), metadata={"units": units})
 
 
 def write_npz(path, recording: Recording) -> None:
@@ -102,6 +101,6 @@ def write_csv(path, recording: Recording) -> None:
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(header)
-        for t, frame in zip(recording.t, recording.xy):
+        for t, frame in zip(recording.t, recording.xy, strict=True):
             cells = ["" if not np.isfinite(v) else repr(float(v)) for v in frame.reshape(-1)]
             w.writerow([repr(float(t)), *cells])

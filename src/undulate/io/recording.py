@@ -10,20 +10,48 @@ from ..errors import FormatError, InputError
 
 #: Length units (to metres). "px" needs a pixel size.
 LENGTH_UNITS = {
-    "m": 1.0, "meter": 1.0, "meters": 1.0, "metre": 1.0, "metres": 1.0,
-    "cm": 1e-2, "centimeter": 1e-2, "centimeters": 1e-2,
-    "mm": 1e-3, "millimeter": 1e-3, "millimeters": 1e-3, "millimetre": 1e-3,
+    "m": 1.0,
+    "meter": 1.0,
+    "meters": 1.0,
+    "metre": 1.0,
+    "metres": 1.0,
+    "cm": 1e-2,
+    "centimeter": 1e-2,
+    "centimeters": 1e-2,
+    "mm": 1e-3,
+    "millimeter": 1e-3,
+    "millimeters": 1e-3,
+    "millimetre": 1e-3,
     "millimetres": 1e-3,
-    "um": 1e-6, "µm": 1e-6, "μm": 1e-6, "micron": 1e-6, "microns": 1e-6,
-    "micrometer": 1e-6, "micrometers": 1e-6, "micrometre": 1e-6, "micrometres": 1e-6,
-    "nm": 1e-9, "nanometer": 1e-9, "nanometers": 1e-9,
+    "um": 1e-6,
+    "µm": 1e-6,
+    "μm": 1e-6,
+    "micron": 1e-6,
+    "microns": 1e-6,
+    "micrometer": 1e-6,
+    "micrometers": 1e-6,
+    "micrometre": 1e-6,
+    "micrometres": 1e-6,
+    "nm": 1e-9,
+    "nanometer": 1e-9,
+    "nanometers": 1e-9,
 }
 #: Time units (to seconds).
 TIME_UNITS = {
-    "s": 1.0, "sec": 1.0, "second": 1.0, "seconds": 1.0,
-    "ms": 1e-3, "millisecond": 1e-3, "milliseconds": 1e-3,
-    "min": 60.0, "minute": 60.0, "minutes": 60.0,
-    "h": 3600.0, "hr": 3600.0, "hour": 3600.0, "hours": 3600.0,
+    "s": 1.0,
+    "sec": 1.0,
+    "second": 1.0,
+    "seconds": 1.0,
+    "ms": 1e-3,
+    "millisecond": 1e-3,
+    "milliseconds": 1e-3,
+    "min": 60.0,
+    "minute": 60.0,
+    "minutes": 60.0,
+    "h": 3600.0,
+    "hr": 3600.0,
+    "hour": 3600.0,
+    "hours": 3600.0,
 }
 
 
@@ -36,8 +64,9 @@ def length_scale(unit, source, pixel_size: float | None = None, what: str = "uni
         return float(pixel_size)
     if key.lower() in LENGTH_UNITS or key in LENGTH_UNITS:
         return LENGTH_UNITS.get(key, LENGTH_UNITS.get(key.lower()))
-    raise FormatError(source, f"unknown length unit {unit!r} for {what}; "
-                      f"known: m, cm, mm, um, nm, px")
+    raise FormatError(
+        source, f"unknown length unit {unit!r} for {what}; known: m, cm, mm, um, nm, px"
+    )
 
 
 def time_scale(unit, source, what: str = "t") -> float:
@@ -72,26 +101,35 @@ class Recording:
         self.t = np.asarray(self.t, dtype=float)
         self.xy = np.asarray(self.xy, dtype=float)
         if self.xy.ndim != 3 or self.xy.shape[-1] != 2:
-            raise InputError(f"{self.source}: skeletons must be (frames, points, 2), "
-                             f"got {self.xy.shape}")
+            raise InputError(
+                f"{self.source}: skeletons must be (frames, points, 2), got {self.xy.shape}"
+            )
         if self.t.shape != (self.xy.shape[0],):
-            raise InputError(f"{self.source}: {self.t.shape[0] if self.t.ndim else 0} times "
-                             f"for {self.xy.shape[0]} frames")
+            raise InputError(
+                f"{self.source}: {self.t.shape[0] if self.t.ndim else 0} times "
+                f"for {self.xy.shape[0]} frames"
+            )
         if not np.all(np.isfinite(self.t)):
-            raise InputError(f"{self.source}: non-finite time at frame "
-                             f"{int(np.argmax(~np.isfinite(self.t)))}")
+            raise InputError(
+                f"{self.source}: non-finite time at frame {int(np.argmax(~np.isfinite(self.t)))}"
+            )
         dt = np.diff(self.t)
         if np.any(dt <= 0):
-            raise InputError(f"{self.source}: time not strictly increasing at frame "
-                             f"{int(np.argmax(dt <= 0)) + 1}")
+            raise InputError(
+                f"{self.source}: time not strictly increasing at frame "
+                f"{int(np.argmax(dt <= 0)) + 1}"
+            )
         partial = np.isnan(self.xy).any(axis=(1, 2)) & ~np.isnan(self.xy).all(axis=(1, 2))
         if partial.any():
             self.xy[partial] = np.nan
-            self.notes.append(f"{int(partial.sum())} frame(s) with some missing points "
-                              "treated as missing")
+            self.notes.append(
+                f"{int(partial.sum())} frame(s) with some missing points treated as missing"
+            )
         if np.isinf(self.xy).any():
-            raise InputError(f"{self.source}: infinite coordinate in frame "
-                             f"{int(np.argmax(np.isinf(self.xy).any(axis=(1, 2))))}")
+            raise InputError(
+                f"{self.source}: infinite coordinate in frame "
+                f"{int(np.argmax(np.isinf(self.xy).any(axis=(1, 2))))}"
+            )
 
     @property
     def frames(self) -> int:
@@ -111,13 +149,15 @@ class Recording:
         v = np.concatenate([[False], self.valid, [False]]).astype(int)
         starts = np.flatnonzero(np.diff(v) == 1)
         stops = np.flatnonzero(np.diff(v) == -1)
-        return [slice(a, b) for a, b in zip(starts, stops) if b - a >= min_frames]
+        return [slice(a, b) for a, b in zip(starts, stops, strict=True) if b - a >= min_frames]
 
     def require_usable(self, min_points: int = 3) -> None:
         """Raise :class:`InputError` unless the recording can drive a simulation."""
         if self.points < min_points:
-            raise InputError(f"{self.source}: {self.points} point(s) per skeleton; "
-                             f"need >= {min_points} (centroid-only data has no shapes)")
+            raise InputError(
+                f"{self.source}: {self.points} point(s) per skeleton; "
+                f"need >= {min_points} (centroid-only data has no shapes)"
+            )
         if not self.valid.any():
             raise InputError(f"{self.source}: no valid frame (all coordinates missing)")
         if not self.segments():

@@ -40,8 +40,9 @@ def _load_json(path: Path) -> dict:
     try:
         doc = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise FormatError(path, f"invalid JSON at line {exc.lineno}, column {exc.colno}: "
-                          f"{exc.msg}") from None
+        raise FormatError(
+            path, f"invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
+        ) from None
     if not isinstance(doc, dict):
         raise FormatError(path, "top level must be a JSON object")
     return doc
@@ -83,8 +84,9 @@ def _per_time(value, n: int, path, rid, name):
     """A scalar or per-time list as a list of length n."""
     if isinstance(value, list):
         if len(value) != n:
-            raise FormatError(path, f"record id {rid}: '{name}' has {len(value)} entries "
-                              f"for {n} times")
+            raise FormatError(
+                path, f"record id {rid}: '{name}' has {len(value)} entries for {n} times"
+            )
         return value
     return [value] * n
 
@@ -125,8 +127,9 @@ def _record_frames(rec: dict, path: Path, scales: dict):
         x = _to_float_array(xs[i], path, rid, "x") * scales["x"]
         y = _to_float_array(ys[i], path, rid, "y") * scales["y"]
         if x.shape != y.shape:
-            raise FormatError(path, f"record id {rid}, t={ts[i]}: x has {x.size} points, "
-                              f"y has {y.size}")
+            raise FormatError(
+                path, f"record id {rid}, t={ts[i]}: x has {x.size} points, y has {y.size}"
+            )
         ox = np.nan if oxs[i] is None else float(oxs[i]) * scales["ox"]
         oy = np.nan if oys[i] is None else float(oys[i]) * scales["oy"]
         raw = np.stack([x, y], axis=-1)
@@ -166,8 +169,10 @@ def read_wcon(path, worm_id: str | None = None, pixel_size: float | None = None)
     if worm_id is None:
         worm_id = max(frames, key=lambda k: len(frames[k]))
         if len(frames) > 1:
-            notes.append(f"file has ids {sorted(frames)}; using id {worm_id!r} "
-                         f"({len(frames[worm_id])} frames)")
+            notes.append(
+                f"file has ids {sorted(frames)}; using id {worm_id!r} "
+                f"({len(frames[worm_id])} frames)"
+            )
     elif str(worm_id) not in frames:
         raise FormatError(path, f"no id {worm_id!r}; ids are {sorted(frames)}")
     return _assemble(frames[str(worm_id)], path, notes, meta)
@@ -191,12 +196,14 @@ def _assemble(by_time: dict, path: Path, notes: list, meta: dict) -> Recording:
             resampled += 1
     if resampled:
         notes.append(f"{resampled} frame(s) resampled by arclength to {n} points")
-    return Recording(times, xy, source=str(path), head_known="?" not in heads, notes=notes,
-                     metadata=meta)
+    return Recording(
+        times, xy, source=str(path), head_known="?" not in heads, notes=notes, metadata=meta
+    )
 
 
 def write_wcon(path, recording: Recording, worm_id: str = "1") -> None:
     """Write a recording as WCON, coordinates in mm and time in s, nulls for gaps."""
+
     def cells(a):
         return [None if not np.isfinite(v) else round(float(v) * 1e3, 9) for v in a]
 
@@ -207,6 +214,9 @@ def write_wcon(path, recording: Recording, worm_id: str = "1") -> None:
         "y": [cells(f[:, 1]) for f in recording.xy],
         "head": "L" if recording.head_known else "?",
     }
-    doc = {"units": {"t": "s", "x": "mm", "y": "mm"}, "data": [data],
-           "metadata": {"software": {"name": "undulate"}}}
+    doc = {
+        "units": {"t": "s", "x": "mm", "y": "mm"},
+        "data": [data],
+        "metadata": {"software": {"name": "undulate"}},
+    }
     Path(path).write_text(json.dumps(doc))

@@ -62,9 +62,16 @@ def _unpack(out: np.ndarray, forces, iterations=None) -> StepSolution:
     )
 
 
-def solve_shapes(shapes, medium: ResistiveMedium, *, method: str = "exact", drag_scale=None,
-                 with_forces: bool = False, tolerance: float = 1e-10,
-                 max_iterations: int = 1_000_000) -> StepSolution:
+def solve_shapes(
+    shapes,
+    medium: ResistiveMedium,
+    *,
+    method: str = "exact",
+    drag_scale=None,
+    with_forces: bool = False,
+    tolerance: float = 1e-10,
+    max_iterations: int = 1_000_000,
+) -> StepSolution:
     """Force- and torque-free rigid displacements of a filament over each step.
 
     Args:
@@ -92,8 +99,9 @@ def solve_shapes(shapes, medium: ResistiveMedium, *, method: str = "exact", drag
         return StepSolution(twists, nan, nan, nan)
     forces = np.zeros((pts.shape[0] - 1 if with_forces else 0, pts.shape[1] - 1, 2))
     if method == "relaxation":
-        out, its = kernels.filament_steps_relaxation(pts, c_par, c_perp, float(tolerance),
-                                                     int(max_iterations))
+        out, its = kernels.filament_steps_relaxation(
+            pts, c_par, c_perp, float(tolerance), int(max_iterations)
+        )
         if np.any(its > max_iterations):
             raise ParameterError(
                 f"relaxation did not converge to {tolerance:g} within {max_iterations} "

@@ -116,22 +116,29 @@ def _store_step(out, k, xi, acc, rx, ry):
 
 
 @njit(cache=True, inline="always")
-def _filament_element(points, k, m, rx, ry):
-    """Element m of the step k -> k+1 of a polyline sequence: midpoint position and
-    displacement of segment m (relative to r), midshape unit tangent and mean length."""
+def _filament_element(points, k, m, rx, ry, c_par, c_perp, row):
+    """Element m of the step k -> k+1 of a polyline sequence, written into ``row``:
+    midpoint position of segment m relative to r, its displacement, the midshape unit
+    tangent, and the weighted coefficients (mean segment length of the two frames, exact
+    for inextensible bodies, times c_par and c_perp)."""
     ax0, ay0 = points[k, m, 0], points[k, m, 1]
     ax1, ay1 = points[k, m + 1, 0], points[k, m + 1, 1]
     bx0, by0 = points[k + 1, m, 0], points[k + 1, m, 1]
     bx1, by1 = points[k + 1, m + 1, 0], points[k + 1, m + 1, 1]
-    qx = 0.25 * (ax0 + ax1 + bx0 + bx1) - rx
-    qy = 0.25 * (ay0 + ay1 + by0 + by1) - ry
-    dx = 0.5 * (bx0 + bx1 - ax0 - ax1)
-    dy = 0.5 * (by0 + by1 - ay0 - ay1)
     ex = 0.5 * (ax1 + bx1 - ax0 - bx0)
     ey = 0.5 * (ay1 + by1 - ay0 - by0)
     e = np.sqrt(ex * ex + ey * ey)
-    length = 0.5 * (np.hypot(ax1 - ax0, ay1 - ay0) + np.hypot(bx1 - bx0, by1 - by0))
-    return qx, qy, dx, dy, ex / e, ey / e, length
+    la = np.sqrt((ax1 - ax0) ** 2 + (ay1 - ay0) ** 2)
+    lb = np.sqrt((bx1 - bx0) ** 2 + (by1 - by0) ** 2)
+    w = 0.5 * (la + lb)
+    row[0] = 0.25 * (ax0 + ax1 + bx0 + bx1) - rx
+    row[1] = 0.25 * (ay0 + ay1 + by0 + by1) - ry
+    row[2] = 0.5 * (bx0 + bx1 - ax0 - ax1)
+    row[3] = 0.5 * (by0 + by1 - ay0 - ay1)
+    row[4] = ex / e
+    row[5] = ey / e
+    row[6] = w * c_par[m]
+    row[7] = w * c_perp[m]
 
 
 @njit(cache=True, inline="always")
@@ -164,19 +171,23 @@ def filament_steps(points, c_par, c_perp, forces):
     want_forces = forces.shape[0] == steps
     for k in prange(steps):
         rx, ry = _reference_point(points, k)
+        el = np.empty((segments, 8))  # per-step scratch, stays in L1
         sys = np.zeros(9)
         for m in range(segments):
-            qx, qy, dx, dy, tx, ty, w = _filament_element(points, k, m, rx, ry)
-            _accumulate(sys, qx, qy, dx, dy, tx, ty, w * c_par[m], w * c_perp[m])
+            _filament_element(points, k, m, rx, ry, c_par, c_perp, el[m])
+            _accumulate(
+                sys, el[m, 0], el[m, 1], el[m, 2], el[m, 3], el[m, 4], el[m, 5], el[m, 6], el[m, 7]
+            )
         xi = np.zeros(3)
         if not _solve_packed(sys, xi):
             out[k, :] = np.nan
             continue
         acc = np.zeros(6)
         for m in range(segments):
-            qx, qy, dx, dy, tx, ty, w = _filament_element(points, k, m, rx, ry)
-            fx, fy, vx, vy = _element_force(xi, qx, qy, dx, dy, tx, ty, w * c_par[m], w * c_perp[m])
-            _balance_add(acc, qx, qy, fx, fy, vx, vy)
+            fx, fy, vx, vy = _element_force(
+                xi, el[m, 0], el[m, 1], el[m, 2], el[m, 3], el[m, 4], el[m, 5], el[m, 6], el[m, 7]
+            )
+            _balance_add(acc, el[m, 0], el[m, 1], fx, fy, vx, vy)
             if want_forces:
                 forces[k, m, 0] = fx
                 forces[k, m, 1] = fy
@@ -207,9 +218,17 @@ def element_steps(positions, displacements, tangents, a, n, forces):
         ry /= elements
         sys = np.zeros(9)
         for m in range(elements):
-            _accumulate(sys, positions[k, m, 0] - rx, positions[k, m, 1] - ry,
-                        displacements[k, m, 0], displacements[k, m, 1],
-                        tangents[k, m, 0], tangents[k, m, 1], a[k, m], n[k, m])
+            _accumulate(
+                sys,
+                positions[k, m, 0] - rx,
+                positions[k, m, 1] - ry,
+                displacements[k, m, 0],
+                displacements[k, m, 1],
+                tangents[k, m, 0],
+                tangents[k, m, 1],
+                a[k, m],
+                n[k, m],
+            )
         xi = np.zeros(3)
         if not _solve_packed(sys, xi):
             out[k, :] = np.nan
@@ -218,9 +237,17 @@ def element_steps(positions, displacements, tangents, a, n, forces):
         for m in range(elements):
             qx = positions[k, m, 0] - rx
             qy = positions[k, m, 1] - ry
-            fx, fy, vx, vy = _element_force(xi, qx, qy, displacements[k, m, 0],
-                                            displacements[k, m, 1], tangents[k, m, 0],
-                                            tangents[k, m, 1], a[k, m], n[k, m])
+            fx, fy, vx, vy = _element_force(
+                xi,
+                qx,
+                qy,
+                displacements[k, m, 0],
+                displacements[k, m, 1],
+                tangents[k, m, 0],
+                tangents[k, m, 1],
+                a[k, m],
+                n[k, m],
+            )
             _balance_add(acc, qx, qy, fx, fy, vx, vy)
             if want_forces:
                 forces[k, m, 0] = fx
@@ -250,22 +277,31 @@ def filament_steps_relaxation(points, c_par, c_perp, tolerance, max_iterations):
     alpha = 0.5
     for k in prange(steps):
         rx, ry = _reference_point(points, k)
+        el = np.empty((segments, 8))
         n_sum = 0.0
         nq2_sum = 0.0
         for m in range(segments):
-            qx, qy, dx, dy, tx, ty, w = _filament_element(points, k, m, rx, ry)
-            n_sum += w * c_perp[m]
-            nq2_sum += w * c_perp[m] * (qx * qx + qy * qy)
+            _filament_element(points, k, m, rx, ry, c_par, c_perp, el[m])
+            n_sum += el[m, 7]
+            nq2_sum += el[m, 7] * (el[m, 0] ** 2 + el[m, 1] ** 2)
         xi = np.zeros(3)
         acc = np.zeros(6)
         it = 0
         while True:
             acc[:] = 0.0
             for m in range(segments):
-                qx, qy, dx, dy, tx, ty, w = _filament_element(points, k, m, rx, ry)
-                fx, fy, vx, vy = _element_force(xi, qx, qy, dx, dy, tx, ty,
-                                                w * c_par[m], w * c_perp[m])
-                _balance_add(acc, qx, qy, fx, fy, vx, vy)
+                fx, fy, vx, vy = _element_force(
+                    xi,
+                    el[m, 0],
+                    el[m, 1],
+                    el[m, 2],
+                    el[m, 3],
+                    el[m, 4],
+                    el[m, 5],
+                    el[m, 6],
+                    el[m, 7],
+                )
+                _balance_add(acc, el[m, 0], el[m, 1], fx, fy, vx, vy)
             force_ok = np.sqrt(acc[0] ** 2 + acc[1] ** 2) <= tolerance * acc[3]
             torque_ok = abs(acc[2]) <= tolerance * acc[4]
             if (force_ok and torque_ok) or it > max_iterations:

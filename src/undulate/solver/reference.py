@@ -14,7 +14,7 @@ from ..bodies import DragElements
 
 def _generator_matrices(q: np.ndarray) -> np.ndarray:
     """G_m = [[1, 0, -q_y], [0, 1, q_x]] for every element, ``(steps, elements, 2, 3)``."""
-    G = np.zeros(q.shape[:-1] + (2, 3))
+    G = np.zeros((*q.shape[:-1], 2, 3))
     G[..., 0, 0] = 1.0
     G[..., 1, 1] = 1.0
     G[..., 0, 2] = -q[..., 1]

@@ -9,8 +9,17 @@ from ..media import ResistiveMedium
 from .core import check_time, integrate_poses, solve_shapes
 
 
-def simulate(shapes, medium: ResistiveMedium, *, time=None, start_pose=(0.0, 0.0, 0.0),
-             method: str = "exact", drag_scale=None, tolerance: float = 1e-10, attrs=None):
+def simulate(
+    shapes,
+    medium: ResistiveMedium,
+    *,
+    time=None,
+    start_pose=(0.0, 0.0, 0.0),
+    method: str = "exact",
+    drag_scale=None,
+    tolerance: float = 1e-10,
+    attrs=None,
+):
     """Move a body through its shape sequence in ``medium`` and return an ``xarray.Dataset``.
 
     Args:
@@ -31,8 +40,14 @@ def simulate(shapes, medium: ResistiveMedium, *, time=None, start_pose=(0.0, 0.0
     import xarray as xr
 
     shapes = geometry.as_curves(shapes, "shapes")
-    solution = solve_shapes(shapes, medium, method=method, drag_scale=drag_scale,
-                            with_forces=method == "exact", tolerance=tolerance)
+    solution = solve_shapes(
+        shapes,
+        medium,
+        method=method,
+        drag_scale=drag_scale,
+        with_forces=method == "exact",
+        tolerance=tolerance,
+    )
     poses = integrate_poses(solution.twists, start_pose)
     lab = geometry.apply_poses(poses, shapes)
     frames = shapes.shape[0]
@@ -47,14 +62,26 @@ def simulate(shapes, medium: ResistiveMedium, *, time=None, start_pose=(0.0, 0.0
         "pose_y": ("time", poses[:, 1], {"units": "m"}),
         "pose_theta": ("time", poses[:, 2], {"units": "rad"}),
         "centroid": (("time", "space"), geometry.centroid(lab), {"units": "m"}),
-        "step_twist": (("step", "dof"), solution.twists,
-                       {"units": "m, m, rad", "description": "body-frame rigid displacement"}),
-        "residual_force": ("step", solution.residual_force,
-                           {"description": "|sum f| / sum |f| at each step"}),
-        "residual_torque": ("step", solution.residual_torque,
-                            {"description": "|sum q x f| / sum |q x f| at each step"}),
-        "dissipation": ("step", solution.dissipation,
-                        {"units": "J s", "description": "sum w v^T C v with v per step"}),
+        "step_twist": (
+            ("step", "dof"),
+            solution.twists,
+            {"units": "m, m, rad", "description": "body-frame rigid displacement"},
+        ),
+        "residual_force": (
+            "step",
+            solution.residual_force,
+            {"description": "|sum f| / sum |f| at each step"},
+        ),
+        "residual_torque": (
+            "step",
+            solution.residual_torque,
+            {"description": "|sum q x f| / sum |q x f| at each step"},
+        ),
+        "dissipation": (
+            "step",
+            solution.dissipation,
+            {"units": "J s", "description": "sum w v^T C v with v per step"},
+        ),
     }
     if solution.iterations is not None:
         data["iterations"] = ("step", solution.iterations)

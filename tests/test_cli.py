@@ -1,0 +1,123 @@
+"""The undulate command: JSON contract, errors as one line, reproduce."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from undulate import gaits
+from undulate.cli import main
+from undulate.io import Recording, write_npz
+
+KEYS = {
+    "speed",
+    "mean_velocity",
+    "net_displacement",
+    "net_rotation",
+    "v_prog_over_v_wave",
+    "residual_force",
+    "residual_torque",
+    "body_length",
+}
+
+
+def run(*args):
+    return CliRunner().invoke(main, list(args))
+
+
+def test_help_teaches_and_imports_nothing_heavy():
+    code = (
+        "import sys; from undulate.cli import main\n"
+        "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+        "heavy = [m for m in ('numpy', 'numba', 'xarray', 'matplotlib') if m in sys.modules]\n"
+        "print('HEAVY', heavy)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
+    assert "simulate" in out and "reproduce" in out
+    assert "HEAVY []" in out
+
+
+def test_simulate_gait_json():
+    result = run("simulate", "crawl", "--medium", "agar", "--cycles", "1", "--json")
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.output)
+    assert KEYS <= set(summary)
+    assert 0.8 < summary["v_prog_over_v_wave"] < 1.0  # little slip on agar
+    assert summary["residual_force"] < 1e-10
+    assert 1e-4 < summary["speed"] < 3e-4  # about 0.2 mm/s, as on agar
+
+
+def test_simulate_k_below_one_moves_with_the_wave(tmp_path):
+    out = tmp_path / "r.nc"
+    result = run("simulate", "travelling-wave", "--K", "0.5", "--out", str(out), "--json")
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.output)["v_prog_over_v_wave"] < 0
+    assert out.stat().st_size > 0
+
+
+def test_simulate_viscosity_and_recording(tmp_path):
+    r = run("simulate", "swim", "--viscosity", "1e-3", "--radius", "40e-6", "--json")
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output)["medium"]["K"] == pytest.approx(1.585, abs=1e-3)
+    gait = gaits.celegans_crawl(n_points=25)
+    t = gait.times(1, 25)
+    lab = np.asarray(gait.shapes(t)) + 0.01
+    write_npz(tmp_path / "w.npz", Recording(t, lab))
+    r = run("simulate", "--skeletons", str(tmp_path / "w.npz"), "--K", "3", "--json")
+    assert r.exit_code == 0, r.output
+    s = json.loads(r.output)
+    assert KEYS | {"observed_displacement", "predicted_displacement"} <= set(s)
+    assert s["segments"] == 1 and s["frames_used"] == 26
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["simulate", "crawl", "--K", "-2"], "K must be finite and > 0"),
+        (["simulate", "crawl", "--K", "2", "--medium", "agar"], "only one of"),
+        (["simulate"], "give a GAIT or --skeletons"),
+        (["simulate", "--skeletons", "missing.wcon"], "missing.wcon: no such file"),
+        (["simulate", "swim", "--viscosity", "1e-3"], "needs --radius"),
+        (["reproduce", "nope"], "unknown figure"),
+    ],
+)
+def test_bad_input_exits_nonzero_with_one_line(args, message):
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 2
+    lines = [ln for ln in result.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and message in lines[0], result.output
+    assert "Traceback" not in result.output
+
+
+def test_centroid_only_recording_is_refused(tmp_path):
+    write_npz(tmp_path / "c.npz", Recording([0, 1, 2], np.zeros((3, 1, 2))))
+    result = run("simulate", "--skeletons", str(tmp_path / "c.npz"), "--K", "2")
+    assert result.exit_code == 2 and "1 point(s) per skeleton" in result.output
+
+
+def test_real_recording_end_to_end(data_dir):
+    path = data_dir / "tierpsy_wcon" / "ocr-3_offfood_example.wcon"
+    result = run("simulate", "--skeletons", str(path), "--K", "10", "--json")
+    assert result.exit_code == 0, result.output
+    s = json.loads(result.output)
+    assert s["segments"] > 50 and s["frames_used"] <= 482
+    # the worm crawls forward: predicted and observed progression both head first
+    assert s["observed_progression"] > 0 and s["predicted_progression"] > 0
+
+
+def test_reproduce_writes_png_svg_and_csv(tmp_path):
+    result = run("reproduce", "effect-of-k", "--out", str(tmp_path), "--json")
+    assert result.exit_code == 0, result.output
+    made = json.loads(result.output)["effect-of-k"]
+    ratios = made["v_prog_over_v_wave"]
+    assert ratios["0.5"] < 0 and abs(ratios["1.0"]) < 1e-3 and ratios["4.0"] > 0
+    for ext in ("png", "svg", "csv"):
+        assert (tmp_path / f"effect_of_k.{ext}").stat().st_size > 0
+    assert "gray-hancock" in run("reproduce", "--list").output
