@@ -239,3 +239,11 @@ def test_bad_time_is_rejected():
     shapes = gait.shapes(gait.times(1, 4))
     with pytest.raises(InputError, match="increasing at frame 2"):
         simulate(shapes, AGAR, time=[0, 1, 1, 2, 3])
+
+
+def test_energy_per_cycle_is_rate_dependent_as_physics_demands():
+    """Dissipated energy per cycle scales with frequency (P ~ v^2, one cycle lasts 1/f)."""
+    slow = simulate_gait(gaits.celegans_crawl(frequency=0.4, n_points=33), AGAR, 1, 80)[1]
+    fast = simulate_gait(gaits.celegans_crawl(frequency=0.8, n_points=33), AGAR, 1, 80)[1]
+    assert fast["energy_per_cycle"] == pytest.approx(2 * slow["energy_per_cycle"], rel=1e-9)
+    assert fast["net_displacement"] == pytest.approx(slow["net_displacement"], rel=1e-9)

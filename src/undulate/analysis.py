@@ -59,6 +59,8 @@ def motion_summary(ds, wave_speed: float | None = None) -> dict:
         "residual_torque": float(ds.attrs["max_residual_torque"]),
         "body_length": float(ds.attrs["body_length"]),
         "duration": duration,
+        "dissipated_energy": float(ds["energy"].sum()) if duration else None,
+        "mean_power": float(ds["energy"].sum()) / duration if duration else None,
         "frames": int(ds.sizes["time"]),
         "K": float(ds.attrs["K"]),
         "c_par": float(ds.attrs["c_par"]),
@@ -201,7 +203,9 @@ def simulate_gait(
     ds = simulate(
         gait.shapes(t), medium, time=t, method=method, attrs={"gait": type(gait).__name__}
     )
-    return ds, motion_summary(ds, gait.wave_speed)
+    summary = motion_summary(ds, gait.wave_speed)
+    summary["energy_per_cycle"] = summary["dissipated_energy"] / cycles
+    return ds, summary
 
 
 def apparent_wave_amplitude(shapes: np.ndarray) -> float:
