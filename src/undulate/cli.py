@@ -198,11 +198,9 @@ def simulate(
 
         if (gait is None) == (skeletons is None):
             raise _Fail("give a GAIT or --skeletons FILE (not both)")
-        if skeletons is not None:
-            rec = read_recording(skeletons, units=units, pixel_size=pixel_size, worm_id=worm_id)
-            for note in rec.notes:
-                click.echo(f"undulate: note: {note}", err=True)
-            med = _medium(
+
+        def choose_medium(body_wavelength, body_length):
+            return _medium(
                 K,
                 c_par,
                 c_perp,
@@ -210,25 +208,21 @@ def simulate(
                 viscosity,
                 radius,
                 drag_model,
-                wavelength,
-                _median_length(rec),
+                body_wavelength,
+                body_length,
             )
+
+        if skeletons is not None:
+            rec = read_recording(skeletons, units=units, pixel_size=pixel_size, worm_id=worm_id)
+            for note in rec.notes:
+                click.echo(f"undulate: note: {note}", err=True)
+            med = choose_medium(wavelength, _median_length(rec))
             ds = analysis.predict_recording(rec, med, method=method)
             summary = analysis.recording_summary(ds)
         else:
             default_f = 2.0 if gait == "swim" else 0.4 if gait.startswith("crawl") else 1.0
             g = gaits.BUILTIN[gait](length, frequency or default_f, points)
-            med = _medium(
-                K,
-                c_par,
-                c_perp,
-                medium,
-                viscosity,
-                radius,
-                drag_model,
-                wavelength or g.body_wavelength,
-                length,
-            )
+            med = choose_medium(wavelength or g.body_wavelength, length)
             ds, summary = analysis.simulate_gait(g, med, cycles, frames_per_cycle, method)
             summary["gait"] = g.describe()
         summary["medium"] = med.describe()

@@ -152,6 +152,50 @@ def _reference_point(points, k):
     return rx / n, ry / n
 
 
+@njit(cache=True, inline="always")
+def _balance(el, xi, acc, forces, k, want_forces):
+    """Net force, torque, their scales and the dissipation of trial motion ``xi`` over the
+    element table ``el`` (rows: qx, qy, dx, dy, tx, ty, a, n) into ``acc``."""
+    acc[:] = 0.0
+    for m in range(el.shape[0]):
+        fx, fy, vx, vy = _element_force(
+            xi, el[m, 0], el[m, 1], el[m, 2], el[m, 3], el[m, 4], el[m, 5], el[m, 6], el[m, 7]
+        )
+        _balance_add(acc, el[m, 0], el[m, 1], fx, fy, vx, vy)
+        if want_forces:
+            forces[k, m, 0] = fx
+            forces[k, m, 1] = fy
+
+
+@njit(cache=True, inline="always")
+def _solve_step(el, rx, ry, out, k, forces, want_forces):
+    """Exact solve of one step from its element table (positions relative to r), then the
+    measured residuals and dissipation; NaN row if the system is not positive definite."""
+    sys = np.zeros(9)
+    for m in range(el.shape[0]):
+        _accumulate(
+            sys, el[m, 0], el[m, 1], el[m, 2], el[m, 3], el[m, 4], el[m, 5], el[m, 6], el[m, 7]
+        )
+    xi = np.zeros(3)
+    if not _solve_packed(sys, xi):
+        out[k, :] = np.nan
+        return
+    acc = np.zeros(6)
+    _balance(el, xi, acc, forces, k, want_forces)
+    _store_step(out, k, xi, acc, rx, ry)
+
+
+@njit(cache=True, inline="always")
+def _filament_table(points, k, c_par, c_perp):
+    """Element table of step k of a polyline sequence and its reference point."""
+    segments = points.shape[1] - 1
+    rx, ry = _reference_point(points, k)
+    el = np.empty((segments, 8))  # per-step scratch, stays in L1
+    for m in range(segments):
+        _filament_element(points, k, m, rx, ry, c_par, c_perp, el[m])
+    return el, rx, ry
+
+
 @njit(cache=True, parallel=True)
 def filament_steps(points, c_par, c_perp, forces):
     """Exact force-free rigid displacements for a polyline shape sequence.
@@ -166,32 +210,11 @@ def filament_steps(points, c_par, c_perp, forces):
     positive definite gets NaN (the caller reports it).
     """
     steps = points.shape[0] - 1
-    segments = points.shape[1] - 1
     out = np.empty((steps, N_OUT))
     want_forces = forces.shape[0] == steps
     for k in prange(steps):
-        rx, ry = _reference_point(points, k)
-        el = np.empty((segments, 8))  # per-step scratch, stays in L1
-        sys = np.zeros(9)
-        for m in range(segments):
-            _filament_element(points, k, m, rx, ry, c_par, c_perp, el[m])
-            _accumulate(
-                sys, el[m, 0], el[m, 1], el[m, 2], el[m, 3], el[m, 4], el[m, 5], el[m, 6], el[m, 7]
-            )
-        xi = np.zeros(3)
-        if not _solve_packed(sys, xi):
-            out[k, :] = np.nan
-            continue
-        acc = np.zeros(6)
-        for m in range(segments):
-            fx, fy, vx, vy = _element_force(
-                xi, el[m, 0], el[m, 1], el[m, 2], el[m, 3], el[m, 4], el[m, 5], el[m, 6], el[m, 7]
-            )
-            _balance_add(acc, el[m, 0], el[m, 1], fx, fy, vx, vy)
-            if want_forces:
-                forces[k, m, 0] = fx
-                forces[k, m, 1] = fy
-        _store_step(out, k, xi, acc, rx, ry)
+        el, rx, ry = _filament_table(points, k, c_par, c_perp)
+        _solve_step(el, rx, ry, out, k, forces, want_forces)
     return out
 
 
@@ -212,47 +235,19 @@ def element_steps(positions, displacements, tangents, a, n, forces):
         rx = 0.0
         ry = 0.0
         for m in range(elements):
-            rx += positions[k, m, 0]
-            ry += positions[k, m, 1]
-        rx /= elements
-        ry /= elements
-        sys = np.zeros(9)
+            rx += positions[k, m, 0] / elements
+            ry += positions[k, m, 1] / elements
+        el = np.empty((elements, 8))
         for m in range(elements):
-            _accumulate(
-                sys,
-                positions[k, m, 0] - rx,
-                positions[k, m, 1] - ry,
-                displacements[k, m, 0],
-                displacements[k, m, 1],
-                tangents[k, m, 0],
-                tangents[k, m, 1],
-                a[k, m],
-                n[k, m],
-            )
-        xi = np.zeros(3)
-        if not _solve_packed(sys, xi):
-            out[k, :] = np.nan
-            continue
-        acc = np.zeros(6)
-        for m in range(elements):
-            qx = positions[k, m, 0] - rx
-            qy = positions[k, m, 1] - ry
-            fx, fy, vx, vy = _element_force(
-                xi,
-                qx,
-                qy,
-                displacements[k, m, 0],
-                displacements[k, m, 1],
-                tangents[k, m, 0],
-                tangents[k, m, 1],
-                a[k, m],
-                n[k, m],
-            )
-            _balance_add(acc, qx, qy, fx, fy, vx, vy)
-            if want_forces:
-                forces[k, m, 0] = fx
-                forces[k, m, 1] = fy
-        _store_step(out, k, xi, acc, rx, ry)
+            el[m, 0] = positions[k, m, 0] - rx
+            el[m, 1] = positions[k, m, 1] - ry
+            el[m, 2] = displacements[k, m, 0]
+            el[m, 3] = displacements[k, m, 1]
+            el[m, 4] = tangents[k, m, 0]
+            el[m, 5] = tangents[k, m, 1]
+            el[m, 6] = a[k, m]
+            el[m, 7] = n[k, m]
+        _solve_step(el, rx, ry, out, k, forces, want_forces)
     return out
 
 
@@ -274,34 +269,20 @@ def filament_steps_relaxation(points, c_par, c_perp, tolerance, max_iterations):
     segments = points.shape[1] - 1
     out = np.empty((steps, N_OUT))
     iterations = np.zeros(steps, dtype=np.int64)
+    no_forces = np.zeros((0, segments, 2))
     alpha = 0.5
     for k in prange(steps):
-        rx, ry = _reference_point(points, k)
-        el = np.empty((segments, 8))
+        el, rx, ry = _filament_table(points, k, c_par, c_perp)
         n_sum = 0.0
         nq2_sum = 0.0
         for m in range(segments):
-            _filament_element(points, k, m, rx, ry, c_par, c_perp, el[m])
             n_sum += el[m, 7]
             nq2_sum += el[m, 7] * (el[m, 0] ** 2 + el[m, 1] ** 2)
         xi = np.zeros(3)
         acc = np.zeros(6)
         it = 0
         while True:
-            acc[:] = 0.0
-            for m in range(segments):
-                fx, fy, vx, vy = _element_force(
-                    xi,
-                    el[m, 0],
-                    el[m, 1],
-                    el[m, 2],
-                    el[m, 3],
-                    el[m, 4],
-                    el[m, 5],
-                    el[m, 6],
-                    el[m, 7],
-                )
-                _balance_add(acc, el[m, 0], el[m, 1], fx, fy, vx, vy)
+            _balance(el, xi, acc, no_forces, 0, False)
             force_ok = np.sqrt(acc[0] ** 2 + acc[1] ** 2) <= tolerance * acc[3]
             torque_ok = abs(acc[2]) <= tolerance * acc[4]
             if (force_ok and torque_ok) or it > max_iterations:
