@@ -218,7 +218,9 @@ def apparent_wave_amplitude(shapes: np.ndarray) -> float:
 
 def mean_sin2_tangent(shapes: np.ndarray) -> float:
     """<sin^2 psi> over arclength and frames, psi the tangent angle to the body axis."""
+    from .theory import mean_sin2_of_tangent_angle
+
     shapes = np.asarray(shapes)
-    psi = geometry.tangent_angles(shapes)
-    w = geometry.segment_lengths(shapes)
-    return float((np.sin(psi) ** 2 * w).sum() / w.sum())
+    return mean_sin2_of_tangent_angle(
+        geometry.tangent_angles(shapes), geometry.segment_lengths(shapes)
+    )
