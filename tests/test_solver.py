@@ -247,3 +247,29 @@ def test_energy_per_cycle_is_rate_dependent_as_physics_demands():
     fast = simulate_gait(gaits.celegans_crawl(frequency=0.8, n_points=33), AGAR, 1, 80)[1]
     assert fast["energy_per_cycle"] == pytest.approx(2 * slow["energy_per_cycle"], rel=1e-9)
     assert fast["net_displacement"] == pytest.approx(slow["net_displacement"], rel=1e-9)
+
+
+def _three_link_cycle(K, amplitude=0.5, frames=200):
+    from undulate.bodies import links
+
+    phase = np.linspace(0, 2 * np.pi, frames + 1)
+    angles = amplitude * np.stack([np.cos(phase), np.sin(phase)], axis=-1)
+    shapes, _ = geometry.to_body_frame(links(angles, [1.0, 1.0, 1.0], 6))
+    lab = lab_path(shapes, ResistiveMedium.from_K(K))
+    return shapes, geometry.centroid(lab)
+
+
+def test_rigid_links_stay_rigid_and_swim_only_when_K_is_not_one():
+    shapes, c_iso = _three_link_cycle(1.0)
+    seg = geometry.segment_lengths(shapes)
+    np.testing.assert_allclose(seg, 1.0 / 6, rtol=1e-12)
+    assert np.abs(c_iso - c_iso[0]).max() < 1e-13  # Becker et al.: K = 1 cannot swim
+    _, c_aniso = _three_link_cycle(2.0)
+    assert np.linalg.norm(c_aniso[-1] - c_aniso[0]) > 1e-3
+
+
+def test_links_reject_mismatched_angles():
+    from undulate.bodies import links
+
+    with pytest.raises(InputError, match="3 link lengths need 2 joint angles"):
+        links(np.zeros((4, 3)), [1, 1, 1])

@@ -90,3 +90,34 @@ def spheres(centres, radii, medium: ResistiveMedium) -> DragElements:
     tangents = np.zeros(c[1:].shape)
     tangents[..., 0] = 1.0
     return DragElements(0.5 * (c[1:] + c[:-1]), c[1:] - c[:-1], tangents, drag, drag.copy())
+
+
+def links(joint_angles, link_lengths, points_per_link: int = 8) -> np.ndarray:
+    """Polyline shapes of a chain of rigid links (e.g. Purcell's three-link swimmer).
+
+    Args:
+        joint_angles: ``(frames, links-1)`` relative angles between consecutive links (rad).
+        link_lengths: ``(links,)`` lengths (m or any length unit).
+        points_per_link: segments per link; each link stays straight and rigid.
+
+    Returns ``(frames, links * points_per_link + 1, 2)`` points, link 0 along +x from the
+    origin; the orientation of link i is the sum of the joint angles before it. Use with
+    :func:`filament` or the solver directly: the kinks are where the joints are.
+    """
+    angles = np.atleast_2d(np.asarray(joint_angles, dtype=float))
+    lengths = np.asarray(link_lengths, dtype=float)
+    if lengths.ndim != 1 or angles.shape[1] != lengths.size - 1:
+        raise InputError(
+            f"{lengths.size} link lengths need {lengths.size - 1} joint angles per frame, "
+            f"got shape {angles.shape}"
+        )
+    if not np.all(np.isfinite(angles)) or not np.all(lengths > 0):
+        raise InputError("joint angles must be finite and link lengths > 0")
+    if int(points_per_link) < 1:
+        raise InputError("points_per_link must be >= 1")
+    zero = np.zeros((angles.shape[0], 1))
+    orientation = np.repeat(np.cumsum(np.hstack([zero, angles]), axis=1), points_per_link, 1)
+    seg = np.repeat(lengths / points_per_link, points_per_link)
+    steps = seg[None, :, None] * np.stack([np.cos(orientation), np.sin(orientation)], -1)
+    start = np.zeros((angles.shape[0], 1, 2))
+    return np.concatenate([start, np.cumsum(steps, axis=1)], axis=1)
