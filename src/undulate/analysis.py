@@ -46,6 +46,7 @@ def motion_summary(ds, wave_speed: float | None = None) -> dict:
     ratio = None
     if wave_speed and v_prog is not None:
         ratio = v_prog / wave_speed
+    energy = float(ds["energy"].sum()) if duration else None
     return {
         "speed": None if mean_v is None else float(np.linalg.norm(mean_v)),
         "mean_velocity": None if mean_v is None else mean_v.tolist(),
@@ -59,8 +60,8 @@ def motion_summary(ds, wave_speed: float | None = None) -> dict:
         "residual_torque": float(ds.attrs["max_residual_torque"]),
         "body_length": float(ds.attrs["body_length"]),
         "duration": duration,
-        "dissipated_energy": float(ds["energy"].sum()) if duration else None,
-        "mean_power": float(ds["energy"].sum()) / duration if duration else None,
+        "dissipated_energy": energy,
+        "mean_power": energy / duration if duration else None,
         "frames": int(ds.sizes["time"]),
         "K": float(ds.attrs["K"]),
         "c_par": float(ds.attrs["c_par"]),

@@ -97,7 +97,6 @@ def solve_shapes(
         twists = solve_elements_numpy(filament(pts, medium, drag_scale))
         nan = np.full(len(twists), np.nan)
         return StepSolution(twists, nan, nan, nan)
-    forces = np.zeros((pts.shape[0] - 1 if with_forces else 0, pts.shape[1] - 1, 2))
     if method == "relaxation":
         out, its = kernels.filament_steps_relaxation(
             pts, c_par, c_perp, float(tolerance), int(max_iterations)
@@ -108,6 +107,7 @@ def solve_shapes(
                 f"iterations at step {int(np.argmax(its > max_iterations))}"
             )
         return _unpack(out, None, its)
+    forces = np.zeros((pts.shape[0] - 1 if with_forces else 0, pts.shape[1] - 1, 2))
     out = kernels.filament_steps(pts, c_par, c_perp, forces)
     return _unpack(out, forces if with_forces else None)
 

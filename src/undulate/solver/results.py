@@ -87,8 +87,7 @@ def simulate(
         data["iterations"] = ("step", solution.iterations)
     if has_time:
         dt = np.diff(t)
-        rot = geometry.rotation_matrix(poses[:-1, 2])
-        lab_steps = np.einsum("sij,sj->si", rot, geometry.se2_exp(solution.twists)[:, :2])
+        lab_steps = np.diff(poses[:, :2], axis=0)  # the composed lab displacements
         data["velocity"] = (("step", "space"), lab_steps / dt[:, None], {"units": "m/s"})
         data["angular_velocity"] = ("step", solution.twists[:, 2] / dt, {"units": "rad/s"})
         data["energy"] = ("step", solution.dissipation / dt, {"units": "J"})
