@@ -58,9 +58,9 @@ def _chunks(path: Path) -> list[tuple[Path, dict]]:
         seen.add(p.resolve())
         doc = _load_json(p)
         out.append((p, doc))
-        nxt = (doc.get("files") or {}).get("next") if isinstance(doc.get("files"), dict) else None
-        for name in [nxt] if isinstance(nxt, str) else (nxt or []):
-            todo.append(p.parent / name)
+        files = doc.get("files")
+        nxt = files.get("next") if isinstance(files, dict) else None
+        todo.extend(p.parent / name for name in ([nxt] if isinstance(nxt, str) else nxt or []))
     return out
 
 
