@@ -80,7 +80,7 @@ def test_simulate_viscosity_and_recording(tmp_path):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["simulate", "crawl", "--K", "-2"], "K must be finite and > 0"),
+        (["simulate", "crawl", "--K", "-2"], "'--K': '-2' must be > 0"),
         (["simulate", "crawl", "--K", "2", "--medium", "agar"], "only one of"),
         (["simulate"], "give a GAIT or --skeletons"),
         (["simulate", "--skeletons", "missing.wcon"], "missing.wcon: no such file"),
@@ -245,4 +245,4 @@ def test_simulate_cropped_skeletons_warns(data_dir):
     )
     assert result.exit_code == 0, result.output
     out = json.loads(result.output[result.output.index("{") :])
-    assert "camera-cropped" in out["warning"] and "pixels" in out["warning"]
+    assert any("camera-cropped" in w and "pixels" in w for w in out["warnings"])

@@ -36,3 +36,23 @@ def require_positive(name: str, value: float) -> float:
     if not (value > 0 and value < float("inf")):
         raise ParameterError(f"{name} must be finite and > 0, got {value!r}")
     return value
+
+
+def memory_limit() -> int:
+    """Bytes a single request may need: half of this machine's physical memory."""
+    import os
+
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // 2)
+    except (ValueError, OSError, AttributeError):
+        return 8 * 2**30
+
+
+def require_memory(nbytes: float, what: str) -> None:
+    """Refuse, before allocating, a request that needs more than :func:`memory_limit`."""
+    limit = memory_limit()
+    if nbytes > limit:
+        raise ParameterError(
+            f"{what} needs about {nbytes / 2**30:.3g} GiB, more than the {limit / 2**30:.3g} GiB "
+            "allowed (half this machine's memory); ask for fewer frames, points or cycles"
+        )

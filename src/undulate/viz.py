@@ -1,4 +1,9 @@
-"""Plots of results for papers and checks (matplotlib, Agg backend; no pyplot state kept)."""
+"""Plots of results for papers and checks.
+
+Figures are made with matplotlib's object API (no pyplot): no backend is switched and no
+global state is kept, so the functions are safe in notebooks. Each returns the Figure when
+no path is given, or writes it (atomically) and returns the path.
+"""
 
 from __future__ import annotations
 
@@ -7,19 +12,19 @@ from pathlib import Path
 import numpy as np
 
 
-def plot_k_fit(estimate, path) -> str:
-    """Goodness-of-fit figure of a :class:`~undulate.estimate.KEstimate`, written to
-    ``path`` (.png, .svg or .pdf).
+def plot_k_fit(estimate, path=None):
+    """Goodness-of-fit figure of a :class:`~undulate.estimate.KEstimate`: written to
+    ``path`` (.png, .svg, .pdf, ...) and the path returned, or the ``Figure`` returned
+    when ``path`` is None.
 
     (A) observed and predicted centroid paths, each segment predicted from its observed
     start at the estimated K; (B) observed against predicted displacement over every
     window (body frame at the window's start), with the 1:1 line; (C) the per-window
     misfit against K with the estimate and its 95% interval.
     """
-    from .figures._common import pyplot
+    from .figures._common import subplots
 
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    fig, axes = subplots(1, 3, figsize=(15, 4.6))
     fig.subplots_adjust(wspace=0.3)
     scale = 1e3  # mm
     ax = axes[0]
@@ -72,10 +77,16 @@ def plot_k_fit(estimate, path) -> str:
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8)
     fig.suptitle(Path(str(estimate.source)).name, fontsize=10)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=150, bbox_inches="tight")
-    plt.close(fig)
+    return fig if path is None else save(fig, path)
+
+
+def save(fig, path, **savefig_options) -> str:
+    """Write a Figure to ``path`` atomically (format by extension); returns the path."""
+    from .io.output import FIGURE_FORMATS, atomic_path, output_format
+
+    output_format(path, FIGURE_FORMATS, "figure")
+    with atomic_path(path) as temp:
+        fig.savefig(temp, **{"dpi": 150, "bbox_inches": "tight", **savefig_options})
     return str(path)
 
 
@@ -85,14 +96,13 @@ def animate_worm(ds, path, fps: float = 25.0, every: int = 1) -> str:
     from matplotlib import animation
 
     from .errors import ParameterError
-    from .figures._common import pyplot
+    from .figures._common import subplots
 
-    plt = pyplot()
     path = Path(path)
     if path.suffix.lower() not in (".gif", ".mp4"):
         raise ParameterError(f"animations are .gif or .mp4, got {path.name}")
     x, y = (ds[v].values[::every] * 1e3 for v in ("x", "y"))
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = subplots(figsize=(6, 4))
     pad = 0.2
     ax.set_xlim(x.min() - pad, x.max() + pad)
     ax.set_ylim(y.min() - pad, y.max() + pad)
@@ -115,10 +125,10 @@ def animate_worm(ds, path, fps: float = 25.0, every: int = 1) -> str:
         writer = animation.PillowWriter(fps=fps)
     else:
         if not animation.writers.is_available("ffmpeg"):
-            plt.close(fig)
             raise ParameterError("MP4 needs ffmpeg on the PATH; write a .gif instead")
         writer = animation.FFMpegWriter(fps=fps)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    anim.save(path, writer=writer)
-    plt.close(fig)
+    from .io.output import atomic_path
+
+    with atomic_path(path) as temp:
+        anim.save(temp, writer=writer)
     return str(path)

@@ -124,6 +124,66 @@ def _build(prep: Prepared, window: float, substeps: int, refine: int) -> _Proble
     )
 
 
+#: Fewest points a coarse copy of the skeletons may have for the resolution check.
+COARSEST_CHECK_POINTS = 7
+#: Assumed order of the error of K in the skeleton spacing (cubic-spline shapes).
+RESOLUTION_ORDER = 3
+#: Each side of the interval grows by this multiple of the resolution correction: below
+#: about 17 points the convergence is not yet asymptotic (measured on 9-, 13-, 25- and
+#: 49-point synthetic crawls), so the correction alone does not cover the error.
+RESOLUTION_SAFETY = 4.0
+
+
+def _coarser(prep: Prepared, points: int) -> Prepared:
+    """The same skeletons at ``points`` points, by cubic splines through the recorded ones
+    (every other point exactly when ``points = (n + 1) / 2``)."""
+    from dataclasses import replace
+
+    from scipy.interpolate import CubicSpline
+
+    n = prep.xy.shape[1]
+    present = np.isfinite(prep.xy).all(axis=(1, 2))
+    coarse = np.full((len(prep.xy), points, 2), np.nan)
+    spline = CubicSpline(np.arange(n), prep.xy[present], axis=1)
+    coarse[present] = spline(np.linspace(0, n - 1, points))
+    return replace(prep, xy=coarse)
+
+
+def _resolution_error(prep: Prepared, log_best: float, K_range, settings) -> dict:
+    """Richardson estimate of the bias that the skeleton spacing leaves in log K.
+
+    The fit is repeated on a coarser copy of the skeletons (m points instead of n, spacing
+    ratio r = (n - 1) / (m - 1)); with an error of order p in the spacing,
+    ``log K_n - log K_true ~ (log K_m - log K_n) / (r^p - 1)`` (Richardson 1911).
+    Returns the correction (to subtract from log K) and the points used, or no correction
+    when the coarse fit cannot locate K.
+    """
+    n = prep.xy.shape[1]
+    m = max(COARSEST_CHECK_POINTS, (n + 1) // 2)
+    if m >= n:
+        return {"applied": False, "points": n, "coarse_points": None, "correction_log_K": 0.0}
+    lo, hi = K_range
+    K = np.exp(log_best)
+    local = np.geomspace(max(lo, K / 4), min(hi, K * 4), 61)
+    coarse = _fit(
+        _coarser(prep, m), local, settings["window"], settings["substeps"], settings["refine"]
+    )
+    if coarse.on_edge:
+        return {"applied": False, "points": n, "coarse_points": m, "correction_log_K": None}
+    ratio = (n - 1) / (m - 1)
+    correction = (coarse.log_best - log_best) / (ratio**RESOLUTION_ORDER - 1)
+    return {
+        "applied": True,
+        "points": n,
+        "coarse_points": m,
+        "K_coarse": float(np.exp(coarse.log_best)),
+        "correction_log_K": float(correction),
+        "order": RESOLUTION_ORDER,
+        "interval_widening_log_K": float(RESOLUTION_SAFETY * abs(correction)),
+        "method": "Richardson extrapolation from a fit on coarser skeletons",
+    }
+
+
 def _parabolic_minimum(log_grid: np.ndarray, profiles: np.ndarray):
     """Minimiser in log K of each row of ``profiles`` ``(rows, grid)``: grid argmin refined
     by the parabola through it and its neighbours; also whether it sits on an edge."""
@@ -183,7 +243,7 @@ class KEstimate:
             "denoising": denoising,
             "preprocessing": report,
             "K_range": [float(self.K_grid[0]), float(self.K_grid[-1])],
-            "body_length_m": self.body_length,
+            "body_length": self.body_length,
             "source": self.source,
             "warnings": self.warnings,
         }
@@ -300,6 +360,11 @@ def estimate_k(
         )
     if int(bootstrap) < 1 or int(calibrate) < 0:
         raise ParameterError("need bootstrap >= 1 and calibrate >= 0")
+    if int(calibrate) == 1:
+        raise ParameterError(
+            "calibrate must be 0 (no bias correction) or >= 2: the spread of the bias "
+            "estimate needs at least two replicates"
+        )
     settings = {
         "window": window,
         "substeps": int(substeps),
@@ -312,6 +377,7 @@ def estimate_k(
     boot_log, boot_top = _window_bootstrap(fit, int(bootstrap), rng)
     warnings = []
     K_value, lower_bound, bias, spread, used = float(np.exp(fit.log_best)), None, 0.0, 0.0, 0
+    resolution = {"applied": False, "points": prep.xy.shape[1], "correction_log_K": None}
     n_windows = len(fit.problem.observed)
     predicted, poses = fit.problem.predicted(K_value)
     if fit.on_edge and fit.log_best <= fit.log_grid[0]:
@@ -330,8 +396,12 @@ def estimate_k(
         bias, spread, used = _calibrate(
             recording, prep, fit, K_value, poses, settings, int(calibrate), rng
         )
-        ci95 = _interval(boot_log, boot_top, fit.log_best, bias, spread, used)
-        K_value = float(np.exp(fit.log_best - bias))
+        resolution = _resolution_error(prep, fit.log_best, (lo, hi), settings)
+        shift = resolution["correction_log_K"] or 0.0
+        widen = resolution.get("interval_widening_log_K", 0.0)
+        ci95 = _interval(boot_log, boot_top, fit.log_best, bias + shift, spread, used, widen)
+        K_value = float(np.exp(fit.log_best - bias - shift))
+        warnings.extend(_resolution_warnings(resolution))
         if ci95[1] is None:
             warnings.append(
                 f"the upper end of the 95% interval is not constrained within K <= {hi:g}"
@@ -342,6 +412,7 @@ def estimate_k(
     null = fit.problem.errors(np.zeros_like(fit.problem.observed))
     obs_path, pred_path = _paths(fit.problem, poses, recording.frames)
     report = dict(prep.report)
+    report["resolution_correction"] = resolution
     report["bias_correction"] = {
         "replicates": used,
         "factor": float(np.exp(-bias)),
@@ -392,11 +463,29 @@ def _profile_lower_bound(fit: _Fit) -> float:
     return float(np.exp(fit.log_grid[i] + f * (fit.log_grid[i + 1] - fit.log_grid[i])))
 
 
-def _interval(boot_log, boot_top, log_best, bias, spread, replicates):
+def _resolution_warnings(resolution: dict) -> list[str]:
+    n = resolution["points"]
+    if resolution["correction_log_K"] is None:
+        return [
+            f"{n} points per skeleton: too coarse to check how the spacing biases K "
+            "(the fit on coarser skeletons cannot locate K); treat K as uncertain by 10% or more"
+        ]
+    percent = 100 * abs(np.expm1(resolution["correction_log_K"]))
+    if percent < 1:
+        return []
+    return [
+        f"{n} points per skeleton resolve the body coarsely: K was corrected by {percent:.2g}% "
+        f"for the spacing (a fit on {resolution['coarse_points']}-point skeletons) and the "
+        "interval widened to carry that uncertainty"
+    ]
+
+
+def _interval(boot_log, boot_top, log_best, bias, spread, replicates, widen=0.0):
     """95% interval: window-bootstrap percentiles shifted by the bias correction, each side
-    at least the parametric replicates' 1.96 sd, widened by the bias estimate's own error."""
+    at least the parametric replicates' 1.96 sd, widened by the bias estimate's own error
+    and by ``widen`` (log K, the resolution uncertainty), in quadrature."""
     lo_q, hi_q = np.percentile(boot_log, [2.5, 97.5])
-    extra = 1.96 * spread / np.sqrt(replicates) if replicates else 0.0
+    extra = np.hypot(1.96 * spread / np.sqrt(replicates) if replicates else 0.0, widen)
     below = np.hypot(max(log_best - lo_q, 1.96 * spread), extra)
     above = np.hypot(max(hi_q - log_best, 1.96 * spread), extra)
     centre = log_best - bias

@@ -59,8 +59,12 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
     raw = recording.xy[present].copy()
     sigma = noise_sd(raw, axis=1) if recording.points >= 9 else 0.0
     space = _denoise_space(raw, sigma) if denoise else {"space_window_points": None}
-    xy = np.full((recording.frames, int(n_points), 2), np.nan)
-    xy[present] = geometry.resample_by_arclength(raw, int(n_points))
+    # never resample past the recorded resolution: points interpolated along straight
+    # chords would turn a coarse skeleton into a polygon and bias K; the fit refines the
+    # recorded points by cubic splines instead
+    n_points = min(int(n_points), recording.points)
+    xy = np.full((recording.frames, n_points, 2), np.nan)
+    xy[present] = geometry.resample_by_arclength(raw, n_points)
     length = np.full(recording.frames, np.nan)
     length[present] = geometry.body_length(xy[present])
     median = float(np.median(length[present]))
@@ -80,7 +84,8 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
         denoising.update(space, **_denoise_time(xy, segments, sigma * np.sqrt(gain)))
     spread = np.percentile(length[usable], [5, 95]) / median - 1
     report = {
-        "points": int(n_points),
+        "points": n_points,
+        "recorded_points": int(recording.points),
         "frames": int(recording.frames),
         "missing_frames": int((~recording.valid).sum()),
         "length_outlier_frames": int(odd.sum()),

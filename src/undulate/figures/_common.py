@@ -6,26 +6,42 @@ import csv
 from pathlib import Path
 
 
-def pyplot():
-    """matplotlib.pyplot on the non-interactive Agg backend."""
-    import matplotlib
+def subplots(*args, figsize=None, **kwargs):
+    """A new matplotlib ``Figure`` and its axes, made without pyplot: no backend is
+    switched and no global figure state is kept, so notebooks and GUIs are unaffected."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(*args, **kwargs)
 
-    return plt
+
+def colormap(name: str):
+    """A registered matplotlib colormap by name (no pyplot)."""
+    from matplotlib import colormaps
+
+    return colormaps[name]
+
+
+def new_figure(figsize=None):
+    """A new matplotlib ``Figure`` without pyplot (see :func:`subplots`)."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=figsize)
 
 
 def save_figure(fig, out_dir, name: str) -> list[str]:
-    """Write ``fig`` as NAME.png and NAME.svg in ``out_dir``; returns the paths."""
+    """Write ``fig`` as NAME.png and NAME.svg in ``out_dir`` (each atomically); returns
+    the paths."""
+    from ..io.output import atomic_path
+
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
     for ext in ("png", "svg"):
         path = out / f"{name}.{ext}"
-        fig.savefig(path, dpi=150 if ext == "png" else None, bbox_inches="tight")
+        with atomic_path(path) as temp:
+            fig.savefig(temp, dpi=150 if ext == "png" else None, bbox_inches="tight")
         paths.append(str(path))
-    pyplot().close(fig)
     return paths
 
 

@@ -11,22 +11,21 @@ import numpy as np
 from ..analysis import simulate_gait
 from ..gaits import travelling_wave
 from ..media import ResistiveMedium
-from ._common import pyplot, save_figure, save_table
+from ._common import colormap, save_figure, save_table, subplots
 
 TITLE = "Effect of the drag ratio K on a travelling wave"
 K_VALUES = (0.5, 1.0, 4.0)
 
 
 def make(out_dir, cycles: float = 3.0) -> dict:
-    plt = pyplot()
     gait = travelling_wave(theta_amplitude=0.8, waves_on_body=1.5, length=1.0, n_points=81)
-    fig, axes = plt.subplots(len(K_VALUES), 1, figsize=(7, 6), sharex=True)
+    fig, axes = subplots(len(K_VALUES), 1, figsize=(7, 6), sharex=True)
     rows = []
     for ax, K in zip(axes, K_VALUES, strict=True):
         ds, summary = simulate_gait(gait, ResistiveMedium.from_K(K), cycles, 120)
         lab = ds["lab_points"].values
         for i in np.linspace(0, 0.85 * (lab.shape[0] - 1), 6).astype(int):
-            ax.plot(lab[i, :, 0], lab[i, :, 1], color=plt.cm.viridis(i / lab.shape[0]), lw=1.5)
+            ax.plot(lab[i, :, 0], lab[i, :, 1], color=colormap("viridis")(i / lab.shape[0]), lw=1.5)
             ax.plot(lab[i, 0, 0], lab[i, 0, 1], "o", ms=3, color="k")
         c = ds["centroid"].values
         ax.plot(c[:, 0], c[:, 1], "r-", lw=1, label="centroid path")

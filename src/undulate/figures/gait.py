@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..neuromech import simulate_worm, worm_gait
-from ._common import pyplot, save_figure, save_table
+from ._common import new_figure, save_figure, save_table
 
 TITLE = "Swim-crawl transition: frequency and wavelength against the water-agar blend"
 BLENDS = (0.0, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0)
@@ -24,7 +24,6 @@ def make(
 ) -> dict:
     from ..neuromech import BCircuit
 
-    plt = pyplot()
     rows, ends = [], {}
     for M in blends:
         ds = simulate_worm(M, duration, circuit=BCircuit(sr_units=sr_units))
@@ -34,7 +33,7 @@ def make(
             ends[M] = ds
     M = np.array([r[0] for r in rows])
     x = np.where(M > 0, M, WATER_AT)
-    fig = plt.figure(figsize=(12, 7))
+    fig = new_figure(figsize=(12, 7))
     grid = fig.add_gridspec(2, 2, width_ratios=(1.2, 1), wspace=0.3, hspace=0.3)
     axes = [fig.add_subplot(grid[0, 0])]
     axes.append(fig.add_subplot(grid[1, 0], sharex=axes[0]))

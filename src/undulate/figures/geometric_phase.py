@@ -10,18 +10,18 @@ and the frame-by-frame solver against the path-ordered integral.
 
 from __future__ import annotations
 
+import matplotlib.ticker
 import numpy as np
 
 from .. import geometric, geometry
 from ..gaits import LinkChain, circle, square
-from ._common import pyplot, save_figure, save_table
+from ._common import save_figure, save_table, subplots
 
 TITLE = "Geometric phase of Purcell's swimmer: connection, height functions, small loops"
 COMPONENTS = ("x", "y", "theta")
 
 
 def make(out_dir, K: float = 2.0, grid: int = 21, span: float = 2.0) -> dict:
-    plt = pyplot()
     family = LinkChain(K=K)
     a = np.linspace(-span, span, grid)
     A1, A2 = np.meshgrid(a, a, indexing="xy")
@@ -29,7 +29,7 @@ def make(out_dir, K: float = 2.0, grid: int = 21, span: float = 2.0) -> dict:
     connection = geometric.local_connection(family, points).reshape(grid, grid, 3, 2)
     D = geometric.curvature(family, points)["total"].reshape(grid, grid, 3)
     strokes = {"square 0.5": square((0, 0), 0.5), "circle 1.0": circle((0, 0), 1.0)}
-    fig, axes = plt.subplots(3, 3, figsize=(15, 13))
+    fig, axes = subplots(3, 3, figsize=(15, 13))
     fig.subplots_adjust(wspace=0.45, hspace=0.32)
     for j, name in enumerate(COMPONENTS):
         ax = axes[0, j]
@@ -50,7 +50,7 @@ def make(out_dir, K: float = 2.0, grid: int = 21, span: float = 2.0) -> dict:
     rows, loop_summary = _small_loops(family, axes[2, 0], axes[2, 1])
     convergence = _solver_vs_path(family, axes[2, 2])
     for ax in axes[2]:
-        ax.xaxis.set_minor_formatter(plt.NullFormatter())
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     fig.suptitle(f"Purcell's three-link swimmer, equal links, K = {K:g}", fontsize=12, y=0.93)
     paths = save_figure(fig, out_dir, "geometric_phase")
     header = [

@@ -15,7 +15,7 @@ import numpy as np
 from .. import gaits, theory
 from ..analysis import apparent_wave_amplitude, mean_sin2_tangent, simulate_gait
 from ..media import ResistiveMedium
-from ._common import pyplot, save_figure, save_table
+from ._common import save_figure, save_table, subplots
 
 TITLE = "Gray–Hancock slip formula against the simulator"
 K_VALUES = np.geomspace(1.05, 100.0, 12)
@@ -37,8 +37,7 @@ def panels():
 
 
 def make(out_dir, cycles: float = 2.0, frames_per_cycle: int = 160) -> dict:
-    plt = pyplot()
-    fig, axes = plt.subplots(2, 2, figsize=(9, 7), sharex=True)
+    fig, axes = subplots(2, 2, figsize=(9, 7), sharex=True)
     rows, errors = [], {}
     for ax, (label, text, gait) in zip(axes.flat, panels(), strict=True):
         shapes = gait.shapes(gait.times(1.0, 64))

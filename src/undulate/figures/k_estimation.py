@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import gaits
 from ..estimate import estimate_k, synthetic_recording
-from ._common import pyplot, save_figure, save_table
+from ._common import save_figure, save_table, subplots
 
 TITLE = "K estimation: estimated against true K on noisy synthetic recordings"
 K_VALUES = (1.2, 1.5, 2.0, 3.0, 4.5, 6.0, 10.0, 18.0, 27.0, 50.0)
@@ -29,8 +29,7 @@ def _waveforms():
 def make(
     out_dir, K_values=K_VALUES, duration: float = 20.0, calibrate: int = 12, seed: int = 0
 ) -> dict:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6.5, 6))
+    fig, ax = subplots(figsize=(6.5, 6))
     rows = []
     for offset, (name, gait) in zip((0.97, 1.03), _waveforms().items(), strict=True):
         for i, K in enumerate(K_values):

@@ -17,7 +17,7 @@ import numpy as np
 from .. import bodies, dissipation, gaits, geometry
 from ..media import AGAR, ResistiveMedium
 from ..solver import solve_elements
-from ._common import pyplot, recordings_dir, save_figure, save_table
+from ._common import recordings_dir, save_figure, save_table, subplots
 
 TITLE = "Minimum dissipation: force-free motion minimises dissipated power"
 RECORDING = ("tierpsy_wcon", "asic-1_onfood_example.wcon")
@@ -51,9 +51,8 @@ def _recorded_shapes():
 
 
 def make(out_dir, step: int = 10, points: int = 61) -> dict:
-    plt = pyplot()
     cases = list(_cases())
-    fig, axes = plt.subplots(len(cases), 3, figsize=(15, 4.2 * len(cases)), squeeze=False)
+    fig, axes = subplots(len(cases), 3, figsize=(15, 4.2 * len(cases)), squeeze=False)
     fig.subplots_adjust(wspace=0.3, hspace=0.4)
     rows, summary = [], {}
     for ax_row, (label, shapes, medium) in zip(axes, cases, strict=True):

@@ -16,14 +16,13 @@ import numpy as np
 from .. import geometry, theory
 from ..neuromech import centre_line, worm_gait
 from ..neuromech.relay import simulate_relay_worm
-from ._common import pyplot, save_figure, save_table
+from ._common import save_figure, save_table, subplots
 
 TITLE = "Niebur-Erdos-style crawling: speed over wave speed rises towards 1 with K"
 K_VALUES = (1.5, 3.0, 10.0, 40.0, 150.0, 1000.0)
 
 
 def make(out_dir, K_values=K_VALUES, duration: float = 22.0, transient: float = 12.0) -> dict:
-    plt = pyplot()
     rows = []
     for K in K_values:
         ds = simulate_relay_worm(K, duration)
@@ -41,7 +40,7 @@ def make(out_dir, K_values=K_VALUES, duration: float = 22.0, transient: float = 
                 g["wave_direction"],
             ]
         )
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    fig, ax = subplots(figsize=(6, 4.5))
     K = np.array([r[0] for r in rows])
     ax.semilogx(K, [r[1] for r in rows], "ko-", label="simulated (head oscillator + relay)")
     ax.semilogx(K, [r[2] for r in rows], "r--", label="RFT, infinite wave of the same shapes")

@@ -11,15 +11,14 @@ from __future__ import annotations
 import numpy as np
 
 from .. import classic
-from ._common import pyplot, save_figure, save_table
+from ._common import colormap, save_figure, save_table, subplots
 
 TITLE = "Scallop theorem and the rotating scallop"
 K_VALUES = (0.5, 2.0, 100.0)
 
 
 def make(out_dir, cycles: int = 200, frames_per_cycle: int = 100) -> dict:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    fig, axes = subplots(1, 3, figsize=(15, 4.6))
     rows = []
     ax = axes[0]
     for K in K_VALUES:
@@ -40,7 +39,7 @@ def make(out_dir, cycles: int = 200, frames_per_cycle: int = 100) -> dict:
     ax = axes[1]
     shown = 3 * frames_per_cycle
     for i in np.linspace(0, frames_per_cycle, 7).astype(int)[:-1]:
-        ax.plot(*family_joints[i].T, "-", color=plt.cm.viridis(i / frames_per_cycle), lw=1.5)
+        ax.plot(*family_joints[i].T, "-", color=colormap("viridis")(i / frames_per_cycle), lw=1.5)
         ax.plot(*family_joints[i, 0], "o", ms=3, color="k")
     ax.plot(*run.centre[: shown + 1].T, "r-", lw=1.2, label="centre of mass, 3 cycles")
     ax.set_aspect("equal")

@@ -12,15 +12,14 @@ from __future__ import annotations
 import numpy as np
 
 from .. import classic
-from ._common import pyplot, save_figure, save_table
+from ._common import save_figure, save_table, subplots
 
 TITLE = "Push-me-pull-you and the three-sphere swimmer against closed forms"
 SCALES = (0.3, 0.1, 0.03, 0.01, 0.003)
 
 
 def make(out_dir, frames_per_cycle: int = 400) -> dict:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.4))
+    fig, axes = subplots(1, 2, figsize=(12, 4.4))
     fig.subplots_adjust(wspace=0.35)
     rows = []
     lengths = (10.0, 20.0)

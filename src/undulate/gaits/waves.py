@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, ParameterError, require_positive
+from ..errors import InputError, ParameterError, require_memory, require_positive
 from ..geometry import points_from_tangent_angle, to_body_frame
 
 
@@ -60,9 +60,16 @@ class Gait:
 
     def times(self, cycles: float = 1.0, frames_per_cycle: int = 200) -> np.ndarray:
         """Equally spaced times (s) covering ``cycles`` periods, both ends included."""
+        if not (np.isfinite(cycles) and cycles > 0 and frames_per_cycle >= 1):
+            raise ParameterError(
+                f"need finite cycles > 0 and frames_per_cycle >= 1, got {cycles!r}, "
+                f"{frames_per_cycle!r}"
+            )
         frames = round(cycles * frames_per_cycle)
         if frames < 1:
             raise ParameterError("need at least one step: increase cycles or frames_per_cycle")
+        # a simulation keeps about a dozen (frames, points, 2) float arrays
+        require_memory(12 * 16.0 * (frames + 1) * self.n_points, f"{frames + 1} frames")
         return np.linspace(0.0, cycles * self.period, frames + 1)
 
     def raw_shapes(self, t: np.ndarray) -> np.ndarray:

@@ -11,17 +11,33 @@ from pathlib import Path
 from ..errors import FormatError
 from .arrays import read_csv, read_npz, write_csv, write_npz
 from .hdf5 import read_hdf5
-from .recording import Recording
+from .output import (
+    DATASET_FORMATS,
+    FIGURE_FORMATS,
+    SHAPE_FORMATS,
+    atomic_path,
+    check_output_path,
+    save_dataset,
+    save_shapes,
+)
+from .recording import Recording, parse_length
 from .wcon import read_wcon, write_wcon
 
 __all__ = [
+    "DATASET_FORMATS",
+    "FIGURE_FORMATS",
+    "SHAPE_FORMATS",
     "Recording",
+    "atomic_path",
+    "check_output_path",
+    "parse_length",
     "read_csv",
     "read_hdf5",
     "read_npz",
     "read_recording",
     "read_wcon",
     "save_dataset",
+    "save_shapes",
     "write_csv",
     "write_npz",
     "write_wcon",
@@ -35,7 +51,7 @@ def read_recording(
     (``.h5``, ``.hdf5``: Tierpsy or WormPose layouts) by extension.
 
     ``units`` applies to CSV (default m); NPZ and WCON carry their own. ``pixel_size`` is
-    metres per pixel for files in px.
+    metres per pixel (a number) or a length with its unit (``"4um"``) for files in px.
     """
     path = Path(path)
     if not path.exists():
@@ -50,12 +66,3 @@ def read_recording(
     if name.endswith((".h5", ".hdf5")):
         return read_hdf5(path, worm_id=worm_id, pixel_size=pixel_size)
     raise FormatError(path, "unknown file type; expected .npz, .csv, .wcon, .wcon.zip or .hdf5")
-
-
-def save_dataset(ds, path) -> None:
-    """Write an xarray Dataset to NetCDF4 (``.nc``, via h5netcdf) or Zarr (``.zarr``)."""
-    path = Path(path)
-    if path.suffix == ".zarr":
-        ds.to_zarr(path, mode="w")
-    else:
-        ds.to_netcdf(path, engine="h5netcdf")

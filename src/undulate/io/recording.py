@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import FormatError, InputError
+from ..errors import FormatError, InputError, ParameterError
 
 #: Length units (to metres). "px" needs a pixel size.
 LENGTH_UNITS = {
@@ -55,13 +55,56 @@ TIME_UNITS = {
 }
 
 
+#: Largest text file (WCON, CSV, or a zip member once expanded) read into memory, bytes.
+MAX_TEXT_BYTES = 512 * 2**20
+#: Largest skeleton array (frames x points x 2 float64) a reader allocates, bytes.
+MAX_ARRAY_BYTES = 4 * 2**30
+#: Median body lengths (m) outside this range are reported as implausible for an animal.
+PLAUSIBLE_BODY_LENGTH = (1e-5, 0.05)
+#: Centroid speeds (m/s) above this are reported as implausible for low-Re locomotion.
+PLAUSIBLE_SPEED = 0.05
+
+
+def parse_length(text, what: str = "--pixel-size") -> float:
+    """A length with its unit (``"4um"``, ``"4 µm"``, ``"4e-6 m"``, ``"4 um/px"``) in metres.
+
+    A bare number is refused: trackers store microns per pixel where this package once
+    took metres, and a silent factor of 10^6 is worse than a question. A float (not a
+    string) is taken as metres, for library callers.
+    """
+    if isinstance(text, (int, float)) and not isinstance(text, bool):
+        return require_finite_positive(float(text), what)
+    raw = str(text).strip()
+    body = raw[:-3].strip() if raw.lower().endswith("/px") else raw
+    number = body.rstrip("abcdefghijklmnopqrstuvwxyzµμABCDEFGHIJKLMNOPQRSTUVWXYZ ")
+    unit = body[len(number) :].strip()
+    if not unit:
+        raise ParameterError(f"{what} {raw!r} needs a unit, e.g. 4um (microns per pixel) or 4e-6m")
+    if unit not in LENGTH_UNITS and unit.lower() not in LENGTH_UNITS:
+        raise ParameterError(f"{what} {raw!r}: unknown length unit {unit!r}; use m, mm, um or nm")
+    try:
+        value = float(number)
+    except ValueError:
+        raise ParameterError(f"{what} {raw!r} is not a length such as 4um") from None
+    return require_finite_positive(
+        value * LENGTH_UNITS.get(unit, LENGTH_UNITS.get(unit.lower())), what
+    )
+
+
+def require_finite_positive(value: float, what: str) -> float:
+    if not (np.isfinite(value) and value > 0):
+        raise ParameterError(f"{what} must be finite and > 0, got {value!r}")
+    return value
+
+
 def length_scale(unit, source, pixel_size: float | None = None, what: str = "units") -> float:
-    """Metres per unit for a length unit string; ``px`` needs ``pixel_size`` (m/px)."""
+    """Metres per unit for a length unit string; ``px`` needs ``pixel_size`` (m/px, or a
+    length string such as ``"4um"``)."""
     key = str(unit).strip()
     if key in ("px", "pixel", "pixels"):
-        if pixel_size is None or not float(pixel_size) > 0:
-            raise FormatError(source, f"{what} are pixels: give a pixel size (m per px)")
-        return float(pixel_size)
+        if pixel_size is None:
+            raise FormatError(source, f"{what} are pixels: give a pixel size (e.g. 4um per px)")
+        return parse_length(pixel_size, "pixel size")
     if key.lower() in LENGTH_UNITS or key in LENGTH_UNITS:
         return LENGTH_UNITS.get(key, LENGTH_UNITS.get(key.lower()))
     raise FormatError(
@@ -104,8 +147,8 @@ class Recording:
     metadata: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        self.t = np.asarray(self.t, dtype=float)
-        self.xy = np.asarray(self.xy, dtype=float)
+        self.t = _real_array(self.t, self.source, "times")
+        self.xy = _real_array(self.xy, self.source, "coordinates")
         if self.xy.ndim != 3 or self.xy.shape[-1] != 2:
             raise InputError(
                 f"{self.source}: skeletons must be (frames, points, 2), got {self.xy.shape}"
@@ -125,16 +168,17 @@ class Recording:
                 f"{self.source}: time not strictly increasing at frame "
                 f"{int(np.argmax(dt <= 0)) + 1}"
             )
+        if np.isinf(self.xy).any():
+            frame, point = np.argwhere(np.isinf(self.xy).any(axis=2))[0]
+            raise InputError(
+                f"{self.source}: infinite coordinate at frame {frame}, point {point} "
+                "(a missing value must be NaN or empty, not infinity)"
+            )
         partial = np.isnan(self.xy).any(axis=(1, 2)) & ~np.isnan(self.xy).all(axis=(1, 2))
         if partial.any():
             self.xy[partial] = np.nan
             self.notes.append(
                 f"{int(partial.sum())} frame(s) with some missing points treated as missing"
-            )
-        if np.isinf(self.xy).any():
-            raise InputError(
-                f"{self.source}: infinite coordinate in frame "
-                f"{int(np.argmax(np.isinf(self.xy).any(axis=(1, 2))))}"
             )
 
     @property
@@ -154,6 +198,38 @@ class Recording:
         """Runs of consecutive valid frames (gaps split them), at least ``min_frames`` long."""
         return [slice(a, b) for a, b in runs(self.valid) if b - a >= min_frames]
 
+    def plausibility_warnings(self) -> list[str]:
+        """Warnings when the body length or the centroid speed is implausible for an
+        animal swimming or crawling at low Reynolds number (usually a wrong unit or pixel
+        size)."""
+        if not self.valid.any() or self.points < 2:
+            return []
+        xy = self.xy[self.valid]
+        length = float(np.median(np.linalg.norm(np.diff(xy, axis=1), axis=-1).sum(axis=1)))
+        warnings = []
+        low, high = PLAUSIBLE_BODY_LENGTH
+        if not low <= length <= high:
+            warnings.append(
+                f"{self.source}: median body length {length:.3g} m is outside "
+                f"{low:g}-{high:g} m; check the units or the pixel size"
+            )
+        runs_ = [(a, b) for a, b in runs(self.valid) if b - a >= 2]
+        if runs_:
+            centroid = self.xy.mean(axis=1)
+            speeds = np.concatenate(
+                [
+                    np.linalg.norm(np.diff(centroid[a:b], axis=0), axis=1) / np.diff(self.t[a:b])
+                    for a, b in runs_
+                ]
+            )
+            fastest = float(np.median(speeds))
+            if fastest > PLAUSIBLE_SPEED:
+                warnings.append(
+                    f"{self.source}: median centroid speed {fastest:.3g} m/s is above "
+                    f"{PLAUSIBLE_SPEED:g} m/s; check the units or the pixel size"
+                )
+        return warnings
+
     def require_usable(self, min_points: int = 3) -> None:
         """Raise :class:`InputError` unless the recording can drive a simulation."""
         if self.points < min_points:
@@ -165,3 +241,12 @@ class Recording:
             raise InputError(f"{self.source}: no valid frame (all coordinates missing)")
         if not self.segments():
             raise InputError(f"{self.source}: no two consecutive valid frames")
+
+
+def _real_array(values, source: str, what: str) -> np.ndarray:
+    """``values`` as a float array; complex, boolean, text or object data are refused
+    rather than silently converted."""
+    array = np.asarray(values)
+    if array.dtype.kind not in "fiu":
+        raise InputError(f"{source}: {what} must be real numbers, got {array.dtype} data")
+    return array.astype(float)

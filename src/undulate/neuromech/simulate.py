@@ -73,6 +73,37 @@ def elastic_energy(state, body=None) -> float:
     return energy
 
 
+#: Mechanics steps per compiled call: the loop returns to Python (progress bar, Ctrl-C)
+#: at least every ~0.1-0.5 s of wall time.
+WORK_PER_CALL = 2000
+#: Largest number of mechanics steps one run may ask for (about a day of wall time).
+MAX_MECHANICS_STEPS = 10**8
+#: Largest neural (splitting) step, s: the circuit's time constants are 0.1 s and up.
+MAX_DT = 0.01
+
+
+def _check_run(duration, dt, substeps, order, tolerance) -> None:
+    """Refuse, before any work, settings that are invalid or would run for days."""
+    if order not in (1, 2):
+        raise ParameterError(f"order must be 1 or 2, got {order!r}")
+    if not (np.isfinite(duration) and duration > 0):
+        raise ParameterError(f"duration must be finite and > 0 s, got {duration!r}")
+    if not (np.isfinite(dt) and 0 < dt <= MAX_DT):
+        raise ParameterError(f"dt must be in (0, {MAX_DT:g}] s, got {dt!r}")
+    if int(substeps) != substeps or substeps < 1:
+        raise ParameterError(f"substeps must be an integer >= 1, got {substeps!r}")
+    if not (np.isfinite(tolerance) and tolerance > 0):
+        raise ParameterError(f"tolerance must be finite and > 0, got {tolerance!r}")
+    if duration < dt:
+        raise ParameterError(f"duration {duration:g} s is shorter than one step dt = {dt:g} s")
+    steps = duration / dt * substeps
+    if steps > MAX_MECHANICS_STEPS:
+        raise ParameterError(
+            f"duration {duration:g} s at dt = {dt:g} s with {substeps} substeps needs "
+            f"{steps:.3g} mechanics steps, more than the {MAX_MECHANICS_STEPS:.0e} allowed"
+        )
+
+
 def simulate_worm(
     medium="agar",
     duration: float = 10.0,
@@ -106,16 +137,7 @@ def simulate_worm(
 
     body = body or WormBody()
     circuit = circuit or BCircuit()
-    if (
-        order not in (1, 2)
-        or int(substeps) < 1
-        or not dt > 0
-        or not duration > 0
-        or not tolerance > 0
-    ):
-        raise ParameterError(
-            "need order 1 or 2, substeps >= 1, dt > 0, duration > 0, tolerance > 0"
-        )
+    _check_run(duration, dt, substeps, order, tolerance)
     c_par, c_perp, label = worm_medium(medium, body.length)
     mechanics = _mechanics(body, c_par, c_perp, nbar_macro_bug)
     arrays = circuit.arrays(body.n_segments, body.radii, body.diameter)
@@ -136,7 +158,8 @@ def simulate_worm(
         "ad": np.zeros((samples, body.n_segments)),
         "av": np.zeros((samples, body.n_segments)),
     }
-    chunk = sample_every * max(1, round(sample_rate))  # about one simulated second
+    # return to Python (progress, Ctrl-C) after about WORK_PER_CALL mechanics steps
+    chunk = sample_every * max(1, WORK_PER_CALL // (sample_every * int(substeps)))
     done, iterations = 0, 0
     flags = np.ones(1)  # BDF2 restart pending
     with tqdm(total=steps * dt, unit="sim s", disable=not progress, leave=False) as bar:

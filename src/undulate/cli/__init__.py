@@ -1,0 +1,75 @@
+"""The ``undulate`` command: a thin layer that parses, calls the library and prints.
+
+One module per command (``simulate``, ``worm``, ``estimate``, ``swimmer``, ``reproduce``);
+``_common`` holds what they share. Heavy modules (NumPy, Numba, xarray, matplotlib) are
+imported inside the commands so that ``undulate --help`` answers at once.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from ._common import Fail
+
+
+class _Group(click.Group):
+    """The command group, with every usage error on one line (exit 2) like the library's
+    errors, and Ctrl-C during parsing exiting 130."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode, **extra)
+        try:
+            super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except click.exceptions.Exit as exc:
+            sys.exit(exc.exit_code)
+        except click.ClickException as exc:
+            hint = ""
+            if isinstance(exc, click.UsageError) and exc.ctx is not None:
+                hint = f" (see '{exc.ctx.command_path} --help')"
+            click.echo(f"undulate: error: {exc.format_message()}{hint}", err=True)
+            sys.exit(exc.exit_code)
+        except click.exceptions.Abort:
+            click.echo("undulate: interrupted", err=True)
+            sys.exit(130)
+        sys.exit(0)
+
+
+@click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="undulate")
+@click.option("--debug", is_flag=True, help="Show the full traceback of an unexpected error.")
+@click.pass_context
+def main(ctx, debug):
+    """undulate: undulatory locomotion at low Reynolds number.
+
+    At low Reynolds number a body's path is fixed by its sequence of shapes and by the
+    drag anisotropy K = c_perp / c_par of the medium. Typical uses:
+
+    \b
+      undulate simulate crawl --medium agar --json      # built-in C. elegans crawl
+      undulate simulate sinusoid --K 2 --out run.nc      # Gray–Hancock body, NetCDF out
+      undulate simulate --skeletons worm.wcon --K 10 --json   # predict a recorded path
+      undulate estimate-k worm.wcon --json --plot fit.png   # K of the medium
+      undulate worm --medium 0.01 --json                # neuromechanical worm, blend
+      undulate swimmer three-link --stroke circle --amplitude 0.5 --json
+      undulate reproduce --out figures/                 # the review's figures
+
+    Every command has --help. Units are SI (m, s, Pa s) unless an option says otherwise;
+    --json output is strict JSON with a "units" block. Errors are one line and exit
+    status 2; an interrupted run exits 130 (Ctrl-C) or 128 + signal and never leaves a
+    half-written output file.
+    """
+    ctx.meta["undulate.debug"] = debug
+
+
+from . import estimate, reproduce, simulate, swimmer, worm  # noqa: E402
+
+for _module in (simulate, worm, estimate, swimmer, reproduce):
+    main.add_command(_module.command)
+
+__all__ = ["Fail", "main"]
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

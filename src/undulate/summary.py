@@ -1,0 +1,266 @@
+"""JSON summaries: strict values, a units block, one naming rule.
+
+Every ``--json`` output of the command line is a summary dict passed through
+:func:`finalize`: non-finite numbers become ``null`` with a warning that names the key
+(``NaN`` is not JSON), NumPy scalars and arrays become plain numbers and lists, and a
+``units`` block maps every numeric key (nested keys dotted, ``medium.c_par``) to its unit
+in UDUNITS syntax (``m s-1``, ``Pa s``, ``1`` for dimensionless), the syntax of the CF
+conventions that the NetCDF outputs follow too.
+
+Naming rule: a key names the quantity, never its unit (``body_length``, not
+``body_length_m``); the unit lives in the units block.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+
+#: Units of the keys that more than one command reports (SI, UDUNITS syntax).
+COMMON_UNITS = {
+    "K": "1",
+    "c_par": "Pa s",
+    "c_perp": "Pa s",
+    "viscosity": "Pa s",
+    "residual_force": "1",
+    "residual_torque": "1",
+    "frames": "1",
+    "frames_used": "1",
+    "segments": "1",
+    "cycles": "1",
+    "frames_per_cycle": "1",
+}
+
+#: ``undulate simulate`` (gaits and recordings).
+SIMULATE_UNITS = {
+    **COMMON_UNITS,
+    "speed": "m s-1",
+    "mean_velocity": "m s-1",
+    "mean_instantaneous_speed": "m s-1",
+    "net_displacement": "m",
+    "net_rotation": "rad",
+    "progression_speed": "m s-1",
+    "wave_speed": "m s-1",
+    "v_prog_over_v_wave": "1",
+    "body_length": "m",
+    "body_length_range": "m",
+    "duration": "s",
+    "dissipated_energy": "J",
+    "mean_power": "W",
+    "energy_per_cycle": "J",
+    "observed_displacement": "m",
+    "predicted_displacement": "m",
+    "displacement_error": "m",
+    "observed_rotation": "rad",
+    "predicted_progression": "m",
+    "observed_progression": "m",
+    "observed_displacement_first_to_last": "m",
+    "duration_in_segments": "s",
+    "gait.length": "m",
+    "gait.n_points": "1",
+    "gait.frequency": "Hz",
+    "gait.wavelength_x": "m",
+    "gait.wave_speed": "m s-1",
+    "gait.waves_on_body": "1",
+    "gait.amplitude": "m",
+    "gait.amplitude_over_wavelength": "1",
+    "medium.c_par": "Pa s",
+    "medium.c_perp": "Pa s",
+    "medium.K": "1",
+    "medium.viscosity": "Pa s",
+}
+
+#: ``undulate worm``.
+WORM_UNITS = {
+    **COMMON_UNITS,
+    "frequency": "Hz",
+    "frequency_fft": "Hz",
+    "wavelength": "1",  # body lengths
+    "wavelength_centre_line": "1",
+    "designed_wavelength": "1",
+    "speed": "m s-1",
+    "amplitude": "1",  # mid-body curvature x body length
+    "speed_over_wave_speed": "1",
+    "body_length": "m",
+    "transient": "s",
+    "duration_analysed": "s",
+    "newton_iterations": "1",
+    "jacobian_builds": "1",
+    "factorizations": "1",
+}
+
+#: ``undulate estimate-k``.
+ESTIMATE_UNITS = {
+    **COMMON_UNITS,
+    "ci95": "1",
+    "lower_bound": "1",
+    "windows": "1",
+    "residual": "1",  # RMS per-window misfit / body length
+    "explained_fraction": "1",
+    "K_range": "1",
+    "body_length": "m",
+    "recorded_points": "1",
+}
+
+#: ``undulate swimmer``: lengths in the body's own length unit, a cycle is one time unit.
+BODY_LENGTH_UNIT = "L"
+SWIMMER_UNITS = {
+    **COMMON_UNITS,
+    "displacement_per_cycle": BODY_LENGTH_UNIT,
+    "solver_displacement_per_cycle": BODY_LENGTH_UNIT,
+    "rotation_per_cycle": "rad",
+    "solver_rotation_per_cycle": "rad",
+    "dissipation_per_cycle": "c_par L3 (links) or mu L3 (spheres) per cycle",
+    "distance_per_dissipation": "L per dissipation unit",
+    "net_displacement": BODY_LENGTH_UNIT,
+    "net_rotation": "rad",
+    "link_lengths": BODY_LENGTH_UNIT,
+    "lengths": BODY_LENGTH_UNIT,
+    "radii": BODY_LENGTH_UNIT,
+    "radius": BODY_LENGTH_UNIT,
+    "arms": BODY_LENGTH_UNIT,
+    "amplitudes": BODY_LENGTH_UNIT,
+    "phase": "rad",
+    "opening": "rad",
+    "opening_fraction": "1",
+    "com_disc_centre": BODY_LENGTH_UNIT,
+    "com_disc_radius": BODY_LENGTH_UNIT,
+    "com_disc_radius_first_cycles": BODY_LENGTH_UNIT,
+    "com_disc_radius_last_cycles": BODY_LENGTH_UNIT,
+    "com_disc_window_cycles": "1",
+    "stroke.amplitude": "rad",
+    "stroke.centre": "rad",
+    "stroke.loop_area": "rad2",
+    "closed_form.value": "as the quantity it predicts",
+    "closed_form.relative_error": "1",
+}
+
+
+def _numeric(value) -> bool:
+    if isinstance(value, bool):
+        return False
+    if isinstance(value, (int, float)):
+        return True
+    return isinstance(value, list) and any(_numeric(v) for v in value)
+
+
+def plain(value, key: str = "", replaced: list | None = None):
+    """``value`` with NumPy types turned into Python ones and non-finite floats into None.
+
+    The dotted key of every replaced value is appended to ``replaced``.
+    """
+    import numbers
+
+    if isinstance(value, Mapping):
+        return {k: plain(v, f"{key}.{k}" if key else str(k), replaced) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v, key, replaced) for v in value]
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):
+        return plain(value.tolist(), key, replaced)
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return value
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        value = float(value)
+        if not math.isfinite(value):
+            if replaced is not None and key not in replaced:
+                replaced.append(key)
+            return None
+        return value
+    return str(value)
+
+
+def units_block(summary: Mapping, table: Mapping[str, str]) -> dict:
+    """Units of the numeric keys of ``summary`` found in ``table`` (dotted for nested)."""
+    found = {}
+
+    def visit(mapping, prefix):
+        for k, v in mapping.items():
+            if k in ("units", "warnings"):
+                continue
+            dotted = f"{prefix}{k}"
+            if isinstance(v, Mapping):
+                visit(v, f"{dotted}.")
+            elif dotted in table and (_numeric(v) or v is None):
+                found[dotted] = table[dotted]
+
+    visit(summary, "")
+    return found
+
+
+def missing_units(summary: Mapping) -> list[str]:
+    """Dotted numeric keys of a finalized summary that its units block does not cover."""
+    units = summary.get("units", {})
+    missing = []
+
+    def visit(mapping, prefix):
+        for k, v in mapping.items():
+            if k in ("units", "warnings"):
+                continue
+            dotted = f"{prefix}{k}"
+            if isinstance(v, Mapping):
+                visit(v, f"{dotted}.")
+            elif _numeric(v) and dotted not in units:
+                missing.append(dotted)
+
+    visit(summary, "")
+    return missing
+
+
+def finalize(summary: Mapping, table: Mapping[str, str] | None = None) -> dict:
+    """A strict-JSON summary: plain types, nulls for non-finite values (with a warning per
+    key), and a ``units`` block from ``table``."""
+    replaced: list[str] = []
+    out = plain(dict(summary), "", replaced)
+    if replaced:
+        warnings = list(out.get("warnings") or [])
+        warnings.extend(
+            f"{key}: no finite value (reported as null)" for key in replaced if key != "warnings"
+        )
+        out["warnings"] = warnings
+    if table is not None:
+        out["units"] = units_block(out, table)
+    return out
+
+
+def dumps(summary: Mapping) -> str:
+    """Strict JSON text of a finalized summary (raises ValueError on NaN or infinity)."""
+    return json.dumps(summary, indent=2, allow_nan=False)
+
+
+def human_lines(summary: Mapping, indent: int = 0) -> list[str]:
+    """Readable ``key: value`` lines; nested mappings indented below their key, numbers
+    with their unit from the summary's units block."""
+    units = summary.get("units", {}) if indent == 0 else {}
+    return _lines(summary, units, "", indent)
+
+
+def _format(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_format(v) for v in value) + "]"
+    if value is None:
+        return "none"
+    return str(value)
+
+
+def _lines(mapping: Mapping, units: Mapping, prefix: str, indent: int) -> list[str]:
+    lines = []
+    pad = " " * indent
+    for key, value in mapping.items():
+        if key == "units":
+            continue
+        dotted = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            lines.append(f"{pad}{key}:")
+            lines.extend(_lines(value, units, f"{dotted}.", indent + 2))
+        elif key == "warnings" and isinstance(value, list):
+            lines.extend(f"{pad}warning: {w}" for w in value)
+        else:
+            unit = units.get(dotted)
+            suffix = f" {unit}" if unit and unit != "1" and value is not None else ""
+            lines.append(f"{pad}{key}: {_format(value)}{suffix}")
+    return lines
