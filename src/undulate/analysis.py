@@ -93,6 +93,7 @@ def predict_recording(recording, medium: ResistiveMedium, method: str = "exact")
     seg_index = np.full(F, -1)
     res_f = np.full(F, np.nan)
     res_t = np.full(F, np.nan)
+    swaps = 0
     for i, seg in enumerate(recording.segments()):
         try:
             lab = geometry.as_curves(
@@ -100,6 +101,8 @@ def predict_recording(recording, medium: ResistiveMedium, method: str = "exact")
                 f"{recording.source} frames {seg.start}-{seg.stop - 1}",
                 min_points=3,
             )
+            lab = _without_repeated_points(lab)
+            swaps += geometry.undo_head_tail_swaps(lab, [slice(0, len(lab))])
             body, observed = geometry.to_body_frame(lab)
             sol = solve_shapes(body, medium, method=method)
         except InputError as exc:
@@ -135,9 +138,21 @@ def predict_recording(recording, medium: ResistiveMedium, method: str = "exact")
             "c_perp": medium.c_perp,
             "medium": medium.name,
             "method": method,
+            "head_tail_swaps_undone": swaps,
         },
     )
     return ds
+
+
+def _without_repeated_points(lab: np.ndarray) -> np.ndarray:
+    """Skeletons ``(frames, points, 2)`` whose frames with a repeated point (trackers
+    sometimes emit one) are resampled by arclength to the same number of points."""
+    seg = np.linalg.norm(np.diff(lab, axis=1), axis=-1)
+    repeated = (seg <= 1e-12 * np.median(seg)).any(axis=1)
+    if repeated.any():
+        lab = lab.copy()
+        lab[repeated] = geometry.resample_by_arclength(lab[repeated], lab.shape[1])
+    return lab
 
 
 def recording_summary(ds) -> dict:
@@ -180,6 +195,7 @@ def recording_summary(ds) -> dict:
         "observed_progression": progression(obs_d, ds["observed_theta"].values[valid]),
         "observed_displacement_first_to_last": (obs[valid[-1]] - obs[valid[0]]).tolist(),
         "segments": int(seg.max() + 1),
+        "head_tail_swaps_undone": int(ds.attrs.get("head_tail_swaps_undone", 0)),
         "frames_used": int(valid.size),
         "frames": int(seg.size),
         "duration_in_segments": float(duration),

@@ -304,3 +304,22 @@ def to_body_frame(lab_points: np.ndarray):
     rot_t = np.swapaxes(rotation_matrix(angle), -1, -2)
     body = np.einsum("fij,fpj->fpi", rot_t, lab_points - origin[:, None, :])
     return body, np.column_stack([origin, angle])
+
+
+def undo_head_tail_swaps(xy: np.ndarray, segments) -> int:
+    """Undo head/tail swaps of a tracker inside each run of frames (in place).
+
+    ``xy`` is ``(frames, points, dim)``, ``segments`` slices of consecutive frames. A frame
+    is swapped relative to the previous one when its reversed point order lies closer to
+    it; the first frame of each segment keeps its order. Returns how many frames were
+    reversed."""
+    flipped = 0
+    for seg in segments:
+        p = xy[seg]
+        same = np.sum((p[1:] - p[:-1]) ** 2, axis=(1, 2))
+        rev = np.sum((p[1:, ::-1] - p[:-1]) ** 2, axis=(1, 2))
+        parity = np.concatenate([[0], np.cumsum(rev < same) % 2]).astype(bool)
+        p[parity] = p[parity, ::-1]
+        xy[seg] = p
+        flipped += int(parity.sum())
+    return flipped

@@ -57,6 +57,7 @@ SIMULATE_UNITS = {
     "observed_progression": "m",
     "observed_displacement_first_to_last": "m",
     "duration_in_segments": "s",
+    "head_tail_swaps_undone": "1",
     "gait.length": "m",
     "gait.n_points": "1",
     "gait.frequency": "Hz",

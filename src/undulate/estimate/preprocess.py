@@ -73,7 +73,7 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
     segments, time_gaps = _segments(recording.t, usable)
     if not segments:
         raise InputError(f"{recording.source}: no two consecutive usable frames to fit")
-    flips = _orient(xy, segments)
+    flips = geometry.undo_head_tail_swaps(xy, segments)
     keep = np.zeros(recording.frames, dtype=bool)
     for seg in segments:
         keep[seg] = True
@@ -122,22 +122,6 @@ def _segments(t: np.ndarray, usable: np.ndarray) -> tuple[list, int]:
     time_gaps = int((both & ~joined).sum())
     # a run of joined steps a..b-1 covers frames a..b
     return [slice(a, b + 1) for a, b in runs(joined)], time_gaps
-
-
-def _orient(xy: np.ndarray, segments) -> int:
-    """Undo head/tail swaps inside each segment (in place); returns how many frames were
-    reversed. A frame is swapped relative to the previous one when its reversed point
-    order lies closer to it."""
-    flipped = 0
-    for seg in segments:
-        p = xy[seg]
-        same = np.sum((p[1:] - p[:-1]) ** 2, axis=(1, 2))
-        rev = np.sum((p[1:, ::-1] - p[:-1]) ** 2, axis=(1, 2))
-        parity = np.concatenate([[0], np.cumsum(rev < same) % 2]).astype(bool)
-        p[parity] = p[parity, ::-1]
-        xy[seg] = p
-        flipped += int(parity.sum())
-    return flipped
 
 
 # --- denoising --------------------------------------------------------------------------

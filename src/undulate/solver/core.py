@@ -20,6 +20,9 @@ from . import kernels
 from .reference import generator_matrices
 
 METHODS = ("exact", "relaxation", "numpy")
+#: Default cap on relaxation iterations per step: K = 0.01 needs about 900 and K = 1000
+#: about 1200 on a 32-segment sinusoid (tol 1e-10), so hitting it means a real failure.
+MAX_RELAXATION_ITERATIONS = 100_000
 
 
 @dataclass(frozen=True)
@@ -71,7 +74,7 @@ def solve_shapes(
     drag_scale=None,
     with_forces: bool = False,
     tolerance: float = 1e-10,
-    max_iterations: int = 1_000_000,
+    max_iterations: int = MAX_RELAXATION_ITERATIONS,
 ) -> StepSolution:
     """Force- and torque-free rigid displacements of a filament over each step.
 
@@ -90,7 +93,12 @@ def solve_shapes(
         raise InputError("need at least two frames (one step) to find a motion")
     if method not in METHODS:
         raise ParameterError(f"method must be one of {METHODS}, got {method!r}")
+    check_polylines(pts)
     c_par, c_perp = segment_drag(medium, pts.shape[1] - 1, drag_scale)
+    # the motion does not depend on the scale of the drag: solve with coefficients of
+    # order one (no overflow for K or c up to the float range) and rescale forces after
+    unit = float(max(c_par.max(), c_perp.max()))
+    c_par, c_perp = c_par / unit, c_perp / unit
     if method == "numpy":
         from ..bodies import filament
         from .reference import solve_elements_numpy
@@ -102,15 +110,53 @@ def solve_shapes(
         out, its = kernels.filament_steps_relaxation(
             pts, c_par, c_perp, float(tolerance), int(max_iterations)
         )
+        if np.any(its < 0):
+            raise ParameterError(
+                f"relaxation diverged (non-finite iterate) at step {int(np.argmax(its < 0))}"
+            )
         if np.any(its > max_iterations):
             raise ParameterError(
                 f"relaxation did not converge to {tolerance:g} within {max_iterations} "
-                f"iterations at step {int(np.argmax(its > max_iterations))}"
+                f"iterations at step {int(np.argmax(its > max_iterations))}; "
+                "use method='exact' (the same answer by one linear solve)"
             )
-        return _unpack(out, None, its)
+        return _rescaled(_unpack(out, None, its), unit)
     forces = np.zeros((pts.shape[0] - 1 if with_forces else 0, pts.shape[1] - 1, 2))
     out = kernels.filament_steps(pts, c_par, c_perp, forces)
-    return _unpack(out, forces if with_forces else None)
+    return _rescaled(_unpack(out, forces if with_forces else None), unit)
+
+
+def _rescaled(solution: StepSolution, unit: float) -> StepSolution:
+    """The solution for drag coefficients ``unit`` times those solved with."""
+    from dataclasses import replace
+
+    forces = None if solution.forces is None else solution.forces * unit
+    return replace(solution, dissipation=solution.dissipation * unit, forces=forces)
+
+
+def check_polylines(points: np.ndarray) -> None:
+    """Refuse shape sequences the force balance cannot use, naming the frame and point:
+    coincident neighbouring points (a zero-length segment has no direction) and a
+    segment that reverses between two frames (its mid-step direction, the mean of the two,
+    is undefined: frames too far apart, or a head/tail swap)."""
+    seg = np.diff(points, axis=1)
+    length = np.hypot(seg[..., 0], seg[..., 1])
+    scale = np.median(length)
+    tiny = length <= 1e-12 * scale if scale > 0 else np.ones_like(length, dtype=bool)
+    if tiny.any():
+        frame, m = np.argwhere(tiny)[0]
+        raise InputError(
+            f"frame {frame}: points {m} and {m + 1} coincide (a zero-length segment); "
+            "resample the skeleton by arclength first"
+        )
+    mean = np.hypot(*np.moveaxis(seg[1:] + seg[:-1], -1, 0))
+    reversed_ = mean <= 1e-6 * (length[1:] + length[:-1])
+    if reversed_.any():
+        frame, m = np.argwhere(reversed_)[0]
+        raise InputError(
+            f"segment {m} (points {m}-{m + 1}) reverses between frames {frame} and "
+            f"{frame + 1}: the frames are too far apart or head and tail swapped"
+        )
 
 
 def solve_elements(elements: DragElements, *, with_forces: bool = False) -> StepSolution:

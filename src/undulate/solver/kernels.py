@@ -256,14 +256,18 @@ def filament_steps_relaxation(points, c_par, c_perp, tolerance, max_iterations):
     """The relaxation method of the literature, for comparison with :func:`filament_steps`.
 
     Starting from no rigid motion, the body is repeatedly nudged: translated by
-    ``alpha F / sum(n)`` and rotated by ``alpha T / sum(n |q|^2)`` against the net force F
-    and torque T of the current trial motion, until ``|F| <= tol sum|f|`` and
-    ``|T| <= tol sum|q x f|``. This is preconditioned gradient descent on the dissipation;
-    since ``xi^T A xi <= 2 xi^T P xi`` for the diagonal preconditioner P used, the step
-    ``alpha = 0.5`` is stable, and the iterations needed grow with K.
+    ``alpha F / sum(w)`` and rotated by ``alpha T / sum(w |q|^2)`` against the net force F
+    and torque T of the current trial motion, with ``w_m = max(a_m, n_m)`` the element's
+    largest drag coefficient, until ``|F| <= tol sum|f|`` and ``|T| <= tol sum|q x f|``.
+    This is preconditioned gradient descent on the dissipation with ``P = diag(sum w,
+    sum w, sum w |q|^2)``; since ``C_m <= w_m I`` and ``|G_m xi|^2 <= 2 xi^T diag(1, 1,
+    |q_m|^2) xi``, ``A <= 2 P`` and the step ``alpha = 0.5`` is stable for every K > 0
+    (using the normal coefficient alone, as is common, diverges for K below about 0.2).
+    The iterations needed grow with the conditioning (K far from 1).
 
     Returns ``(out, iterations)`` with ``out`` as in :func:`filament_steps` and the number of
-    iterations of each step (``max_iterations + 1`` marks a step that did not converge).
+    iterations of each step: ``max_iterations + 1`` marks a step that did not converge,
+    ``-1`` one whose iterates stopped being finite.
     """
     steps = points.shape[0] - 1
     segments = points.shape[1] - 1
@@ -276,13 +280,17 @@ def filament_steps_relaxation(points, c_par, c_perp, tolerance, max_iterations):
         n_sum = 0.0
         nq2_sum = 0.0
         for m in range(segments):
-            n_sum += el[m, 7]
-            nq2_sum += el[m, 7] * (el[m, 0] ** 2 + el[m, 1] ** 2)
+            w = max(el[m, 6], el[m, 7])
+            n_sum += w
+            nq2_sum += w * (el[m, 0] ** 2 + el[m, 1] ** 2)
         xi = np.zeros(3)
         acc = np.zeros(6)
         it = 0
         while True:
             _balance(el, xi, acc, no_forces, 0, False)
+            if not (np.isfinite(acc[0]) and np.isfinite(acc[1]) and np.isfinite(acc[2])):
+                it = -1  # NaN or overflow: stop at once (NaN would read as converged)
+                break
             force_ok = np.sqrt(acc[0] ** 2 + acc[1] ** 2) <= tolerance * acc[3]
             torque_ok = abs(acc[2]) <= tolerance * acc[4]
             if (force_ok and torque_ok) or it > max_iterations:
