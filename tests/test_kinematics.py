@@ -45,5 +45,9 @@ def test_gait_of_a_real_recording(data_dir):
     rec = read_recording(data_dir / "tierpsy_wcon" / "asic-1_onfood_example.wcon")
     seg = max(rec.segments(), key=lambda s: s.stop - s.start)
     g = gait(rec.xy[seg], rec.t[seg])
-    assert 0 < g["frequency"] < 5 and g["wavelength"] > 0
+    # a dwelling worm on food: it bends but has no steady travelling wave, so no gait is
+    # reported (before, this gave "frequency 1.55 Hz" from a Hilbert phase that the FFT
+    # peak at 0.12 Hz contradicts)
+    assert g["frequency"] is None and g["wavelength"] is None
+    assert g["amplitude"] > 1 and "no gait" in g["warnings"][0]
     assert g["body_length"] == pytest.approx(1e-3, rel=0.3)

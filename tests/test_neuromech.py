@@ -187,3 +187,12 @@ def test_ekeberg_segment_alternates_faster_with_drive(drive, frequency, peak):
     assert out["frequency"] == pytest.approx(frequency, abs=0.15)  # spec 4.1 [NUM]
     assert out["peak_mn"] == pytest.approx(peak, abs=0.03)
     assert out["left_right_correlation"] < -0.8
+
+
+def test_a_collapsed_worm_reports_no_gait():
+    # local stretch feedback in a stiff blend: the body straightens and stops (issue 14.4)
+    ds = simulate_worm(0.01, 8.0, circuit=BCircuit(sr_units=1))
+    g = worm_gait(ds, 4.0)
+    assert g["frequency"] is None and g["wavelength"] is None and g["wave_direction"] is None
+    assert "collapsed" in g["warnings"][0]
+    assert g["amplitude"] < 0.1

@@ -1,7 +1,7 @@
 """Gait kinematics of any sequence of body shapes: simulated worms and recorded skeletons.
 
 From centre lines ``(frames, points, 2)`` (point 0 the head) and times, following the
-method of ../shared/specs/neuromech.md section 1.9: the curvature kymograph kappa(s, t);
+method of the BBC model notes (docs/models.md, gait measures): the curvature kymograph kappa(s, t);
 the Hilbert phase of kappa along time at every s; the undulation frequency from the mean
 rate of that phase, fitted away from the record's ends (and, as a check, the FFT peak of
 mid-body curvature); the wavelength
@@ -76,12 +76,32 @@ def gait(points, time, transient: float = 0.0, axis_angle=None, region=(0.15, 0.
     centroid = geometry.centroid(p)
     speed = float(np.linalg.norm(centroid[-1] - centroid[0]) / (t[-1] - t[0]))
     wave_speed = frequency * wavelength * L
+    amplitude = float(0.5 * np.diff(np.percentile(kappa[:, mid], [5, 95]))[0] * L)
+    frequency_fft = float(freqs[1:][np.argmax(spectrum[1:])])
+    coherence = float(np.abs(np.mean(np.exp(1j * steps))))
+    problem = _no_gait(amplitude, frequency, frequency_fft, coherence, float(t[-1] - t[0]))
+    if problem:
+        return {
+            "frequency": None,
+            "frequency_fft": None,
+            "wavelength": None,
+            "speed": speed,
+            "amplitude": amplitude,
+            "wave_direction": None,
+            "speed_over_wave_speed": None,
+            "body_length": L,
+            "transient": float(transient),
+            "frames": len(t),
+            "duration_analysed": float(t[-1] - t[0]),
+            "wave_coherence": coherence,
+            "warnings": [f"no gait: {problem}; frequency and wavelength are not defined"],
+        }
     return {
         "frequency": frequency,
-        "frequency_fft": float(freqs[1:][np.argmax(spectrum[1:])]),
+        "frequency_fft": frequency_fft,
         "wavelength": float(wavelength),
         "speed": speed,
-        "amplitude": float(0.5 * np.diff(np.percentile(kappa[:, mid], [5, 95]))[0] * L),
+        "amplitude": amplitude,
         # the phase grows in time; falling along the body means the wave runs head to tail
         "wave_direction": "head-to-tail" if along * rate < 0 else "tail-to-head",
         "speed_over_wave_speed": speed / wave_speed if wave_speed > 0 else None,
@@ -89,4 +109,33 @@ def gait(points, time, transient: float = 0.0, axis_angle=None, region=(0.15, 0.
         "transient": float(transient),
         "frames": len(t),
         "duration_analysed": float(t[-1] - t[0]),
+        "wave_coherence": coherence,
+        "warnings": [],
     }
+
+
+#: Below this mid-body curvature amplitude (kappa L) the body is not undulating.
+MIN_AMPLITUDE = 0.1
+#: Hilbert-phase and FFT frequencies further apart than this fraction: no steady rhythm.
+MAX_FREQUENCY_DISAGREEMENT = 0.25
+#: Below this mean resultant length of the neighbour phase steps there is no coherent
+#: travelling wave (1: one wave, 0: phases at random along the body).
+MIN_WAVE_COHERENCE = 0.5
+
+
+def _no_gait(amplitude, frequency, frequency_fft, coherence, duration) -> str | None:
+    """Why the measured undulation is not a gait, or None when it is one. The two
+    frequencies may differ by the FFT's bin width 1 / duration as well."""
+    if not amplitude >= MIN_AMPLITUDE:
+        return f"the undulation has collapsed (amplitude {amplitude:.2g} < {MIN_AMPLITUDE} kappa L)"
+    allowed = max(MAX_FREQUENCY_DISAGREEMENT * max(frequency, frequency_fft), 1.0 / duration)
+    if not abs(frequency - frequency_fft) <= allowed:
+        return (
+            f"no steady rhythm (Hilbert {frequency:.3g} Hz and FFT {frequency_fft:.3g} Hz "
+            "frequencies disagree)"
+        )
+    if not coherence >= MIN_WAVE_COHERENCE:
+        return (
+            f"no coherent travelling wave (phase coherence {coherence:.2f} < {MIN_WAVE_COHERENCE})"
+        )
+    return None

@@ -271,4 +271,5 @@ def worm_gait(ds, transient: float = 4.0) -> dict:
     result["wavelength_centre_line"] = gait(points, t, transient)["wavelength"]
     result["medium"] = ds.attrs["medium"]
     result["K"] = float(ds.attrs["K"])
+    result["newton_iterations"] = int(ds.attrs["newton_iterations"])
     return result
