@@ -123,7 +123,7 @@ def test_wcon_offsets_head_and_units(tmp_path):
         (
             '{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '
             '[{"id": "1", "t": [0], "x": [["a", 2]], "y": [[1, 2]]}]}',
-            "non-numeric",
+            "not a number",
         ),
         (
             '{"units": {"t": "s", "x": "mm", "y": "mm"}, "data": '

@@ -17,17 +17,32 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FormatError
-from .recording import Recording, length_scale
+from .recording import (
+    MAX_ARRAY_BYTES,
+    Recording,
+    length_scale,
+    require_array_size,
+    require_regular_file,
+)
 
 
 def read_npz(path, pixel_size: float | None = None) -> Recording:
     """Read an NPZ recording (see module docstring)."""
     path = Path(path)
+    require_regular_file(path, limit=None)
     try:
         with np.load(path, allow_pickle=False) as f:
             missing = {"t", "xy"} - set(f.files)
             if missing:
                 raise FormatError(path, f"missing array(s) {sorted(missing)}; has {f.files}")
+            for name in ("t", "xy"):
+                size = f.zip.getinfo(f"{name}.npy").file_size
+                if size > MAX_ARRAY_BYTES:
+                    raise FormatError(
+                        path,
+                        f"array {name} expands to {size / 2**30:.3g} GiB, more than the "
+                        f"{MAX_ARRAY_BYTES / 2**30:.0f} GiB limit",
+                    )
             t, xy = f["t"], f["xy"]
             units = str(f["units"]) if "units" in f.files else "m"
     except FormatError:
@@ -36,6 +51,9 @@ def read_npz(path, pixel_size: float | None = None) -> Recording:
         raise FormatError(path, f"not a readable NPZ file ({exc})") from None
     if xy.ndim != 3 or xy.shape[-1] != 2:
         raise FormatError(path, f"xy must have shape (frames, points, 2), got {xy.shape}")
+    for name, array in (("t", t), ("xy", xy)):
+        if array.dtype.kind not in "fiu":
+            raise FormatError(path, f"array {name} must hold real numbers, holds {array.dtype}")
     scale = length_scale(units, path, pixel_size, what="xy")
     return Recording(t, xy.astype(float) * scale, source=str(path), metadata={"units": units})
 
@@ -48,14 +66,18 @@ def write_npz(path, recording: Recording) -> None:
 def read_csv(path, units: str = "m", pixel_size: float | None = None) -> Recording:
     """Read a CSV recording (see module docstring)."""
     path = Path(path)
+    require_regular_file(path)
     try:
-        with open(path, newline="") as fh:
+        with open(path, newline="", encoding="utf-8-sig") as fh:  # -sig: Excel's BOM
             rows = list(csv.reader(fh))
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
         raise FormatError(path, f"cannot read CSV ({exc})") from None
     if len(rows) < 2:
         raise FormatError(path, "needs a header row and at least one data row")
     header = [h.strip() for h in rows[0]]
+    repeated = sorted({h for h in header if header.count(h) > 1 and h})
+    if repeated:
+        raise FormatError(path, f"column(s) {repeated} appear more than once in the header")
     if "t" not in header:
         raise FormatError(path, f"no 't' column in header {header[:6]}")
     index = {}
@@ -66,6 +88,7 @@ def read_csv(path, units: str = "m", pixel_size: float | None = None) -> Recordi
     n = len({k for _, k in index})
     if n == 0 or any((c, i) not in index for c in "xy" for i in range(n)):
         raise FormatError(path, "columns must be x0, y0, x1, y1, ... with no index missing")
+    require_array_size(path, (len(rows) - 1, n, 2))
     t = np.empty(len(rows) - 1)
     xy = np.empty((len(rows) - 1, n, 2))
     tcol = header.index("t")
@@ -79,16 +102,19 @@ def read_csv(path, units: str = "m", pixel_size: float | None = None) -> Recordi
     return Recording(t, xy * scale, source=str(path), metadata={"units": units})
 
 
+#: A decimal number as CSV writers emit it (no digit separators, ASCII digits only).
+_PLAIN_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
+
+
 def _number(text: str, path, line: int, column: str, allow_missing: bool = True) -> float:
     text = text.strip()
     if text == "" or text.lower() in ("nan", "null", "na"):
         if allow_missing:
             return np.nan
         raise FormatError(path, f"line {line}: missing value in column {column}")
-    try:
-        value = float(text)
-    except ValueError:
-        raise FormatError(path, f"line {line}: column {column} is not a number: {text!r}") from None
+    if not _PLAIN_NUMBER.fullmatch(text):
+        raise FormatError(path, f"line {line}: column {column} is not a number: {text!r}")
+    value = float(text)
     if not np.isfinite(value):
         raise FormatError(path, f"line {line}: column {column} is not finite")
     return value

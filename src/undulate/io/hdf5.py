@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FormatError
-from .recording import Recording
+from .recording import Recording, parse_length, require_array_size
 
 
 def read_hdf5(path, *, worm_id: str | None = None, pixel_size: float | None = None) -> Recording:
@@ -112,6 +112,15 @@ def _tierpsy(path, skeletons, table, worm_id, pixel_size, pixels: bool) -> Recor
             )
     first, last = frame[worm == chosen].min(), frame[worm == chosen].max()
     n_frames = last - first + 1
+    if first < 0:
+        raise FormatError(path, f"negative frame number {first} in the trajectories table")
+    require_array_size(path, (n_frames, skeletons.shape[1], 2), f"worm {chosen}'s frames")
+    if row_of[mine].size and row_of[mine].max() >= skeletons.shape[0]:
+        raise FormatError(
+            path,
+            f"skeleton_id {row_of[mine].max()} points past the {skeletons.shape[0]} "
+            "skeletons stored",
+        )
     xy = np.full((n_frames, skeletons.shape[1], 2), np.nan)
     xy[frame[mine] - first] = np.asarray(skeletons[()], dtype=float)[row_of[mine]]
     if pixels:
@@ -123,7 +132,9 @@ def _tierpsy(path, skeletons, table, worm_id, pixel_size, pixels: bool) -> Recor
                 path,
                 "skeletons are in pixels with no microns_per_pixel: give a pixel size (m per px)",
             )
-        scale = pixel_size if pixel_size is not None else microns * 1e-6
+        if pixel_size is None and not (np.isfinite(microns) and microns > 0):
+            raise FormatError(path, f"microns_per_pixel must be > 0, got {microns:g}")
+        scale = parse_length(pixel_size) if pixel_size is not None else microns * 1e-6
     else:
         scale = 1e-6
     t = (np.arange(n_frames) + first) / fps
@@ -141,18 +152,21 @@ def _tierpsy(path, skeletons, table, worm_id, pixel_size, pixels: bool) -> Recor
 
 
 def _cropped(path, skeletons, pixel_size) -> Recording:
+    if skeletons.ndim != 3 or skeletons.shape[-1] != 2:
+        raise FormatError(path, f"/skeletons must be (frames, points, 2), got {skeletons.shape}")
+    require_array_size(path, skeletons.shape)
+    if skeletons.dtype.kind not in "fiu":
+        raise FormatError(path, f"/skeletons must hold real numbers, holds {skeletons.dtype}")
     xy = np.asarray(skeletons[()], dtype=float)
-    if xy.ndim != 3 or xy.shape[-1] != 2:
-        raise FormatError(path, f"/skeletons must be (frames, points, 2), got {xy.shape}")
     rate = _attribute(skeletons, ("framerate", "fps")) or _attribute(
         skeletons.file, ("framerate", "fps")
     )
     if rate is None or not rate > 0:
         raise FormatError(path, "no frame rate: expected a 'framerate' attribute")
-    scale = 1.0 if pixel_size is None else float(pixel_size)
+    scale = 1.0 if pixel_size is None else parse_length(pixel_size)
     notes = [
         "WormPose-style skeletons in camera-cropped frames: shapes only, no lab-frame path",
-        "coordinates in pixels" + ("" if pixel_size is None else f" x {pixel_size:g} m/px"),
+        "coordinates in pixels" + ("" if pixel_size is None else f" x {scale:g} m/px"),
     ]
     meta = {
         "layout": "cropped",

@@ -91,6 +91,39 @@ def parse_length(text, what: str = "--pixel-size") -> float:
     )
 
 
+def require_regular_file(path, limit: int | None = MAX_TEXT_BYTES) -> None:
+    """Refuse, before reading, what is not a regular file (devices, FIFOs, folders) or a
+    file larger than ``limit`` bytes."""
+    import os
+    import stat
+    from pathlib import Path
+
+    path = Path(path)
+    try:
+        info = os.stat(path)
+    except OSError as exc:
+        raise FormatError(path, f"cannot read file ({exc.strerror or exc})") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise FormatError(path, "not a regular file")
+    if limit is not None and info.st_size > limit:
+        raise FormatError(
+            path,
+            f"{info.st_size / 2**20:.0f} MiB is more than the {limit / 2**20:.0f} MiB a text "
+            "recording may have; split it into chunks",
+        )
+
+
+def require_array_size(source, shape, what: str = "skeletons") -> None:
+    """Refuse, before allocating, a float64 array of ``shape`` above MAX_ARRAY_BYTES."""
+    nbytes = 8.0 * float(np.prod([float(x) for x in shape]))
+    if nbytes > MAX_ARRAY_BYTES:
+        raise FormatError(
+            source,
+            f"{what} of shape {tuple(int(x) for x in shape)} would need {nbytes / 2**30:.3g} "
+            f"GiB, more than the {MAX_ARRAY_BYTES / 2**30:.0f} GiB limit",
+        )
+
+
 def require_finite_positive(value: float, what: str) -> float:
     if not (np.isfinite(value) and value > 0):
         raise ParameterError(f"{what} must be finite and > 0, got {value!r}")

@@ -20,48 +20,96 @@ import numpy as np
 
 from ..errors import FormatError
 from ..geometry import resample_by_arclength
-from .recording import Recording, length_scale, time_scale
+from .recording import (
+    MAX_TEXT_BYTES,
+    Recording,
+    length_scale,
+    require_regular_file,
+    time_scale,
+)
+
+#: Most chunk files one WCON recording may link with ``files.next``.
+MAX_CHUNKS = 10_000
+
+
+def _refuse_constant(name):
+    raise ValueError(f"{name} is not valid JSON (WCON writes missing values as null)")
 
 
 def _load_json(path: Path) -> dict:
+    require_regular_file(path)
     try:
         if zipfile.is_zipfile(path):
             with zipfile.ZipFile(path) as z:
-                names = [n for n in z.namelist() if n.endswith(".wcon") or n.endswith(".json")]
-                if len(names) != 1:
+                infos = [i for i in z.infolist() if i.filename.endswith((".wcon", ".json"))]
+                if len(infos) != 1:
                     raise FormatError(path, f"zip must hold one .wcon file, holds {z.namelist()}")
-                text = z.read(names[0]).decode("utf-8")
+                if infos[0].file_size > MAX_TEXT_BYTES:
+                    raise FormatError(
+                        path,
+                        f"{infos[0].filename} expands to {infos[0].file_size / 2**20:.0f} MiB, "
+                        f"more than the {MAX_TEXT_BYTES / 2**20:.0f} MiB limit",
+                    )
+                with z.open(infos[0]) as member:
+                    data = member.read(MAX_TEXT_BYTES + 1)
+                if len(data) > MAX_TEXT_BYTES:  # the declared size was false
+                    raise FormatError(path, "zip member is larger than it declares")
+                text = data.decode("utf-8-sig")
         else:
-            text = path.read_text(encoding="utf-8")
+            text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
         raise FormatError(path, f"cannot read file ({exc.strerror or exc})") from None
-    except UnicodeDecodeError:
-        raise FormatError(path, "not UTF-8 text") from None
+    except (UnicodeDecodeError, zipfile.BadZipFile, EOFError) as exc:
+        what = "not UTF-8 text" if isinstance(exc, UnicodeDecodeError) else f"bad zip ({exc})"
+        raise FormatError(path, what) from None
     try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
+        doc = json.loads(text, parse_constant=_refuse_constant)
+    except ValueError as exc:
+        if not isinstance(exc, json.JSONDecodeError):
+            raise FormatError(path, str(exc)) from None
         raise FormatError(
             path, f"invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
         ) from None
+    except RecursionError:
+        raise FormatError(path, "JSON nested too deeply") from None
     if not isinstance(doc, dict):
         raise FormatError(path, "top level must be a JSON object")
     return doc
 
 
 def _chunks(path: Path) -> list[tuple[Path, dict]]:
-    """The file and the chunks it links to with ``files.next`` (same folder)."""
+    """The file and the chunks it links to with ``files.next``: plain file names in the
+    same folder only (no paths, no links out of it), each read once, at most MAX_CHUNKS."""
+    folder = path.resolve().parent
     seen, out, todo = set(), [], [path]
     while todo:
         p = todo.pop(0)
         if p.resolve() in seen:
             continue
         seen.add(p.resolve())
+        if len(seen) > MAX_CHUNKS:
+            raise FormatError(path, f"links more than {MAX_CHUNKS} chunk files")
         doc = _load_json(p)
         out.append((p, doc))
         files = doc.get("files")
         nxt = files.get("next") if isinstance(files, dict) else None
-        todo.extend(p.parent / name for name in ([nxt] if isinstance(nxt, str) else nxt or []))
+        names = [nxt] if isinstance(nxt, str) else nxt if isinstance(nxt, list) else []
+        todo.extend(_chunk_path(path, folder, name) for name in names)
     return out
+
+
+def _chunk_path(source: Path, folder: Path, name) -> Path:
+    """A ``files.next`` entry as a path in the recording's own folder, or FormatError."""
+    if not isinstance(name, str) or not name or Path(name).name != name or name in (".", ".."):
+        raise FormatError(
+            source, f"files.next entry {name!r} must be a file name in the same folder"
+        )
+    target = folder / name
+    if target.resolve().parent != folder:
+        raise FormatError(source, f"files.next entry {name!r} leads out of the folder {folder}")
+    if not target.is_file():
+        raise FormatError(source, f"files.next names {name!r}, which is not a file in {folder}")
+    return target
 
 
 def _units(doc: dict, path: Path, pixel_size):
@@ -91,15 +139,23 @@ def _per_time(value, n: int, path, rid, name):
     return [value] * n
 
 
+def _is_number(value) -> bool:
+    """A JSON number (not a boolean, not a string that looks like one)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 def _to_float_array(values, path, rid, name) -> np.ndarray:
     if values is None:
         return np.array([np.nan])
     if not isinstance(values, list):
         values = [values]
-    try:
-        return np.array([np.nan if v is None else float(v) for v in values], dtype=float)
-    except (TypeError, ValueError):
-        raise FormatError(path, f"record id {rid}: non-numeric value in '{name}'") from None
+    for v in values:
+        if v is not None and not _is_number(v):
+            raise FormatError(path, f"record id {rid}: '{name}' holds {v!r}, not a number")
+    array = np.array([np.nan if v is None else float(v) for v in values], dtype=float)
+    if np.isinf(array).any():
+        raise FormatError(path, f"record id {rid}: '{name}' holds a number too large for a float")
+    return array
 
 
 def _record_frames(rec: dict, path: Path, scales: dict):
@@ -122,16 +178,22 @@ def _record_frames(rec: dict, path: Path, scales: dict):
     oys = _per_time(rec.get("oy", 0.0), n, path, rid, "oy")
     heads = _per_time(rec.get("head", "L"), n, path, rid, "head")
     for i in range(n):
-        if ts[i] is None or not isinstance(ts[i], (int, float)):
-            raise FormatError(path, f"record id {rid}: time {i} is not a number")
+        if not _is_number(ts[i]) or not np.isfinite(ts[i]):
+            raise FormatError(path, f"record id {rid}: time {i} is {ts[i]!r}, not a number")
+        if i and ts[i] <= ts[i - 1]:
+            raise FormatError(
+                path,
+                f"record id {rid}: time {i} ({ts[i]!r}) does not increase from {ts[i - 1]!r} "
+                "(WCON times are increasing within a record)",
+            )
         x = _to_float_array(xs[i], path, rid, "x") * scales["x"]
         y = _to_float_array(ys[i], path, rid, "y") * scales["y"]
         if x.shape != y.shape:
             raise FormatError(
                 path, f"record id {rid}, t={ts[i]}: x has {x.size} points, y has {y.size}"
             )
-        ox = np.nan if oxs[i] is None else float(oxs[i]) * scales["ox"]
-        oy = np.nan if oys[i] is None else float(oys[i]) * scales["oy"]
+        ox = _to_float_array(oxs[i], path, rid, "ox")[0] * scales["ox"]
+        oy = _to_float_array(oys[i], path, rid, "oy")[0] * scales["oy"]
         raw = np.stack([x, y], axis=-1)
         head = heads[i] if heads[i] in ("L", "R", "?") else "?"
         if head == "R":
