@@ -101,7 +101,36 @@ ESTIMATE_UNITS = {
     "explained_fraction": "1",
     "K_range": "1",
     "body_length": "m",
-    "recorded_points": "1",
+    "denoising.noise_fraction_of_length": "1",
+    "denoising.space_window_points": "1",
+    "denoising.space_polyorder": "1",
+    "denoising.time_window_frames": "1",
+    "denoising.time_polyorder": "1",
+    "denoising.time_smoothed_frames": "1",
+    **{
+        f"preprocessing.{key}": "1"
+        for key in (
+            "points",
+            "recorded_points",
+            "frames",
+            "missing_frames",
+            "length_outlier_frames",
+            "time_gaps",
+            "head_tail_flips_corrected",
+            "resolution_correction.points",
+            "resolution_correction.coarse_points",
+            "resolution_correction.K_coarse",
+            "resolution_correction.correction_log_K",
+            "resolution_correction.order",
+            "resolution_correction.interval_widening_log_K",
+            "bias_correction.replicates",
+            "bias_correction.factor",
+            "bias_correction.replicate_sd_log_K",
+        )
+    },
+    "preprocessing.body_length.median": "m",
+    "preprocessing.body_length.spread_5_95": "%",
+    "preprocessing.body_length.tolerance": "%",
 }
 
 #: ``undulate swimmer``: lengths in the body's own length unit, a cycle is one time unit.

@@ -92,9 +92,9 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
         "time_gaps": int(time_gaps),
         "head_tail_flips_corrected": int(flips),
         "body_length": {
-            "median_m": median,
-            "spread_5_95_percent": [float(100 * x) for x in spread],
-            "tolerance_percent": 100 * LENGTH_TOLERANCE,
+            "median": median,
+            "spread_5_95": [float(100 * x) for x in spread],
+            "tolerance": 100 * LENGTH_TOLERANCE,
         },
         "denoising": denoising,
     }

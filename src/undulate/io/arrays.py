@@ -103,7 +103,7 @@ def read_csv(path, units: str = "m", pixel_size: float | None = None) -> Recordi
 
 
 #: A decimal number as CSV writers emit it (no digit separators, ASCII digits only).
-_PLAIN_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
+_PLAIN_NUMBER = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?")
 
 
 def _number(text: str, path, line: int, column: str, allow_missing: bool = True) -> float:

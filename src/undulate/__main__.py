@@ -1,0 +1,5 @@
+"""``python -m undulate``: the command line."""
+
+from undulate.cli import main
+
+main()

@@ -1,0 +1,3 @@
+from undulate.cli import main
+
+main()
