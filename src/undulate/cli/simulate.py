@@ -132,7 +132,7 @@ def choose_medium(ctx, wavelength, length):
 @click.option("--worm-id", help="Which id of a multi-worm WCON or Tierpsy file.")
 @click.option(
     "--out",
-    type=click.Path(dir_okay=False),
+    type=click.Path(dir_okay=True),
     help="Write the result: .nc (NetCDF), .zarr, or .wcon (lab-frame shapes).",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON (SI units).")

@@ -55,7 +55,7 @@ from ._common import COUNT, POSITIVE, Fail, Number, check_outputs, emit, given, 
 @click.option(
     "--tolerance", type=POSITIVE, default=1e-9, show_default=True, help="Newton tolerance."
 )
-@click.option("--out", type=click.Path(dir_okay=False), help="Write the full state (.nc or .zarr).")
+@click.option("--out", type=click.Path(dir_okay=True), help="Write the full state (.nc or .zarr).")
 @click.option(
     "--animate", type=click.Path(dir_okay=False), help="Write an animation (.gif or .mp4)."
 )
