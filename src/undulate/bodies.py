@@ -1,6 +1,6 @@
 """Drag-element builders: filaments (polylines), rigid links, spheres and composites.
 
-A body over one step between two shapes is a set of drag elements (DESIGN.md): midpoint
+A body over one step between two shapes is a set of drag elements (docs/architecture.md): midpoint
 positions ``q``, shape displacements ``d``, unit tangents ``t`` and weighted coefficients
 ``a = w c_par``, ``n = w c_perp`` (N s / m), each ``(steps, elements, ...)``. The elements
 of a step are evaluated at the midpoint of the step, which makes the time integration

@@ -6,7 +6,7 @@ the step, J s; divide by dt^2 for a power) is
 
     P(xi) = sum_m v_m^T C_m v_m = xi^T A xi - 2 b^T xi + d^T C d,
 
-a quadratic with gradient ``2 (A xi - b)`` and Hessian ``2 A`` (DESIGN.md). ``A`` is
+a quadratic with gradient ``2 (A xi - b)`` and Hessian ``2 A`` (docs/architecture.md). ``A`` is
 symmetric positive definite for any non-degenerate body and any c_par, c_perp > 0, so
 ``P`` is strictly convex and the force-free motion ``A xi = b`` is its unique minimiser:
 the principle of minimum dissipation holds exactly in every such medium.

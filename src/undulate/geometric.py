@@ -1,7 +1,7 @@
 """Strokes, geometric phase and the local connection of shape families (Shapere & Wilczek).
 
 For a body whose shape is given by coordinates ``r``, the body velocity is linear in the
-shape velocity, ``xi = -A(r) r_dot`` (DESIGN.md): ``A`` is the local connection, found
+shape velocity, ``xi = -A(r) r_dot`` (docs/architecture.md): ``A`` is the local connection, found
 here from the exact solver by a central difference of the step ``r - h/2 -> r + h/2``.
 The net motion over a closed stroke is the path-ordered exponential of ``-A dr`` on
 SE(2); for a small loop of (signed) area ``S`` in a 2-D shape space its logarithm is

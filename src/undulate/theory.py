@@ -1,6 +1,6 @@
 """Closed-form results of low-Reynolds-number locomotion (SI units throughout).
 
-Sources are cited per function; see also ``shared/specs/references.md``.
+Sources are cited per function; see also ``docs/models.md``.
 """
 
 from __future__ import annotations

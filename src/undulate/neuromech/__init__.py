@@ -5,7 +5,8 @@
 - :mod:`.kernels`: compiled body forces, implicit banded-Jacobian mechanics, neural update;
 - :mod:`.simulate`: :func:`simulate_worm`, the operator-split closed-loop run.
 
-Specification: ../shared/specs/neuromech.md (section numbers are cited in docstrings).
+Model notes: docs/models.md (the section numbers cited in docstrings are those of the BBC
+model specification summarised there).
 """
 
 from .body import AGAR_TOTAL, WATER_TOTAL, WormBody, blend, worm_medium

@@ -1,6 +1,6 @@
 """The rod-and-spring C. elegans body of Boyle, Berri & Cohen (2012) and its media.
 
-Geometry, elements and constants follow the specification ../shared/specs/neuromech.md
+Geometry, elements and constants follow the model notes in docs/models.md
 section 1.1-1.4 (taken from the published WormSim code, cross-checked with Beer's port):
 N_seg segments join N_seg + 1 rigid rods lying across the body; rod i has centre (x_i, y_i),
 angle phi_i and half-length R_i (elliptical taper); its dorsal end is at

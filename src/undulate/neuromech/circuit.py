@@ -1,6 +1,6 @@
 """The B-class motor circuit of Boyle, Berri & Cohen (2012), as parameters.
 
-Spec ../shared/specs/neuromech.md sections 1.5-1.7: 12 units of a dorsal (DB) and a ventral
+Model notes: docs/models.md (BBC sections 1.5-1.7): 12 units of a dorsal (DB) and a ventral
 (VB) bistable neuron driven by AVB and by stretch receptors whose field reaches
 ``sr_units`` units posteriorly (6 in the model; 1 is the "local feedback" manipulation);
 one-way dorsal-to-ventral inhibition; an NMJ gradient; first-order muscles.

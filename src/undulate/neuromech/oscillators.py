@@ -1,6 +1,6 @@
 """Neural oscillators on their own: Matsuoka's half-centre oscillator, a lamprey-style
 chain of phase oscillators and one segment of Ekeberg's lamprey network (spec
-../shared/specs/neuromech.md sections 3, 4.2 and 4.1).
+docs/models.md, oscillators).
 
 The first two are small non-stiff ODE systems integrated with SciPy's adaptive Runge-Kutta;
 the Ekeberg segment is stepped by compiled forward Euler at 0.1 ms as in the spec's check.

@@ -1,7 +1,7 @@
 """A Niebur-Erdos-style worm (Niebur & Erdos 1991), reconstructed on the BBC body.
 
 **A reconstruction in the spirit of the paper, not a replication** (spec
-../shared/specs/neuromech.md section 2, whose details of the original are unverified): a
+docs/models.md, Niebur–Erdős; details of the original are unverified): a
 head oscillator drives the first segments, and stretch receptors pass each segment's bend
 to the segment behind after a delay, so the bend travels head to tail without a
 distributed pattern generator. In a groove (large K = C_perp / C_par) the body slides

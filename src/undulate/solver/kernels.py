@@ -9,7 +9,7 @@ xi = (dx, dy, dtheta) of the body frame, the element moves by ``v_m = G_m xi + d
 
     A xi = b,   A = sum_m G_m^T C_m G_m,   b = -sum_m G_m^T C_m d_m,
 
-a 3x3 symmetric positive-definite system per step (DESIGN.md). All quantities are
+a 3x3 symmetric positive-definite system per step (docs/architecture.md). All quantities are
 displacements, not velocities, so the kernels never see time (rate independence); forces
 are "force x dt" and the dissipation sum is ``sum_m v_m^T C_m v_m`` (energy x dt).
 
