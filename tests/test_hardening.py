@@ -516,3 +516,32 @@ def test_write_wcon_roundtrip_still_works(tmp_path):
     t = gait.times(1, 10)
     write_wcon(tmp_path / "a.wcon", Recording(t, gait.shapes(t)))
     assert read_recording(tmp_path / "a.wcon").points == 9
+
+
+# --- 11. CF conventions ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("kind", ["gait", "recording", "worm"])
+def test_written_datasets_follow_cf_with_parseable_units(tmp_path, kind, crawl_npz):
+    import cf_xarray.units  # noqa: F401  (registers UDUNITS syntax with pint)
+    import xarray as xr
+    from cf_xarray.units import units as ureg
+
+    out = tmp_path / "r.nc"
+    args = {
+        "gait": ["simulate", "crawl", "--cycles", "0.5", "--out", out],
+        "recording": ["simulate", "--skeletons", crawl_npz, "--K", "3", "--out", out],
+        "worm": ["worm", "--duration", "1", "--transient", "0.5", "--out", out],
+    }[kind]
+    result = run(*args)
+    assert result.exit_code in (0,), result.output
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["Conventions"].startswith("CF-")
+        assert ds.attrs["software_version"]
+        for name, var in {**ds.data_vars, **ds.coords}.items():
+            if var.dtype.kind in "US":
+                continue
+            assert "long_name" in var.attrs, name
+            ureg.Unit(var.attrs["units"])  # raises on a unit pint cannot parse
+        for dim in ds.dims:
+            assert dim in ds.coords, dim

@@ -78,7 +78,7 @@ def predict_recording(recording, medium: ResistiveMedium, method: str = "exact")
     observed pose at the segment's first frame. Returns an ``xarray.Dataset`` over all
     frames (NaN in gaps) with ``observed_centroid``, ``predicted_centroid``,
     ``observed_points``, ``predicted_points``, ``observed_theta``, ``predicted_theta``,
-    ``segment`` (index, -1 in gaps) and per-frame force/torque residuals of the step
+    ``segment_index`` (-1 in gaps) and per-frame force/torque residuals of the step
     starting at that frame.
     """
     import xarray as xr
@@ -126,7 +126,7 @@ def predict_recording(recording, medium: ResistiveMedium, method: str = "exact")
             "predicted_centroid": (("time", "space"), pred_c, {"units": "m"}),
             "observed_theta": ("time", obs_theta, {"units": "rad"}),
             "predicted_theta": ("time", pred_theta, {"units": "rad"}),
-            "segment": ("time", seg_index),
+            "segment_index": ("time", seg_index),
             "residual_force": ("time", res_f),
             "residual_torque": ("time", res_t),
         },
@@ -160,7 +160,7 @@ def recording_summary(ds) -> dict:
     (the frames where shapes are known), so observation and prediction cover the same
     frames; plus the observed displacement from the first valid frame to the last,
     gaps included."""
-    seg = ds["segment"].values
+    seg = ds["segment_index"].values
     obs, pred = ds["observed_centroid"].values, ds["predicted_centroid"].values
     obs_d, pred_d, obs_rot, pred_rot = np.zeros(2), np.zeros(2), 0.0, 0.0
     duration = 0.0

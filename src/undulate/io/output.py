@@ -95,8 +95,12 @@ def _remove(path: Path) -> None:
 
 def save_dataset(ds, path) -> str:
     """Write an xarray Dataset to NetCDF4 (``.nc``, via h5netcdf) or Zarr (``.zarr``),
-    atomically; returns the path."""
+    following the CF conventions (:func:`undulate.io.cf.annotate`), atomically; returns
+    the path."""
+    from .cf import annotate
+
     fmt = output_format(path, DATASET_FORMATS)
+    ds = annotate(ds)
     with atomic_path(path) as temp:
         if fmt == "zarr":
             ds.to_zarr(temp, mode="w")

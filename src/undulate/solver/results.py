@@ -32,8 +32,9 @@ def simulate(
 
     Dims: ``time`` (frames), ``step`` (frames - 1), ``point``, ``segment``, ``space`` (x, y).
     Variables: ``body_shape``, ``lab_points``, ``pose_x/pose_y/pose_theta`` (body-frame
-    origin and orientation in the lab), ``centroid``, ``step_twist`` (body-frame rigid
-    displacement per step), ``residual_force``, ``residual_torque``, ``dissipation``; with
+    origin and orientation in the lab), ``centroid``, ``step_dx``, ``step_dy``,
+    ``step_dtheta`` (body-frame rigid displacement per step), ``residual_force``,
+    ``residual_torque``, ``dissipation``; with
     time also ``velocity`` and ``angular_velocity`` of the frame, ``power`` (W),
     ``element_force`` (N, lab frame) and ``energy`` (J, per step).
     """
@@ -62,11 +63,9 @@ def simulate(
         "pose_y": ("time", poses[:, 1], {"units": "m"}),
         "pose_theta": ("time", poses[:, 2], {"units": "rad"}),
         "centroid": (("time", "space"), geometry.centroid(lab), {"units": "m"}),
-        "step_twist": (
-            ("step", "dof"),
-            solution.twists,
-            {"units": "m, m, rad", "description": "body-frame rigid displacement"},
-        ),
+        "step_dx": ("step", solution.twists[:, 0], {"units": "m"}),
+        "step_dy": ("step", solution.twists[:, 1], {"units": "m"}),
+        "step_dtheta": ("step", solution.twists[:, 2], {"units": "rad"}),
         "residual_force": (
             "step",
             solution.residual_force,
@@ -88,8 +87,8 @@ def simulate(
     if has_time:
         dt = np.diff(t)
         lab_steps = np.diff(poses[:, :2], axis=0)  # the composed lab displacements
-        data["velocity"] = (("step", "space"), lab_steps / dt[:, None], {"units": "m/s"})
-        data["angular_velocity"] = ("step", solution.twists[:, 2] / dt, {"units": "rad/s"})
+        data["velocity"] = (("step", "space"), lab_steps / dt[:, None], {"units": "m s-1"})
+        data["angular_velocity"] = ("step", solution.twists[:, 2] / dt, {"units": "rad s-1"})
         data["energy"] = ("step", solution.dissipation / dt, {"units": "J"})
         data["power"] = ("step", solution.dissipation / dt**2, {"units": "W"})
         if solution.forces is not None:
@@ -100,7 +99,6 @@ def simulate(
         "time": ("time", t, {"units": "s" if has_time else "frame"}),
         "time_mid": ("step", t_mid, {"units": "s" if has_time else "frame"}),
         "space": ["x", "y"],
-        "dof": ["dx", "dy", "dtheta"],
     }
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(
