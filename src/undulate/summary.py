@@ -202,41 +202,32 @@ def plain(value, key: str = "", replaced: list | None = None):
     return str(value)
 
 
+def _leaves(summary: Mapping, prefix: str = ""):
+    """``(dotted key, value)`` of every non-mapping entry, nested keys dotted, the
+    ``units`` and ``warnings`` blocks left out."""
+    for k, v in summary.items():
+        if k in ("units", "warnings"):
+            continue
+        dotted = f"{prefix}{k}"
+        if isinstance(v, Mapping):
+            yield from _leaves(v, f"{dotted}.")
+        else:
+            yield dotted, v
+
+
 def units_block(summary: Mapping, table: Mapping[str, str]) -> dict:
     """Units of the numeric keys of ``summary`` found in ``table`` (dotted for nested)."""
-    found = {}
-
-    def visit(mapping, prefix):
-        for k, v in mapping.items():
-            if k in ("units", "warnings"):
-                continue
-            dotted = f"{prefix}{k}"
-            if isinstance(v, Mapping):
-                visit(v, f"{dotted}.")
-            elif dotted in table and (_numeric(v) or v is None):
-                found[dotted] = table[dotted]
-
-    visit(summary, "")
-    return found
+    return {
+        key: table[key]
+        for key, value in _leaves(summary)
+        if key in table and (_numeric(value) or value is None)
+    }
 
 
 def missing_units(summary: Mapping) -> list[str]:
     """Dotted numeric keys of a finalized summary that its units block does not cover."""
     units = summary.get("units", {})
-    missing = []
-
-    def visit(mapping, prefix):
-        for k, v in mapping.items():
-            if k in ("units", "warnings"):
-                continue
-            dotted = f"{prefix}{k}"
-            if isinstance(v, Mapping):
-                visit(v, f"{dotted}.")
-            elif _numeric(v) and dotted not in units:
-                missing.append(dotted)
-
-    visit(summary, "")
-    return missing
+    return [key for key, value in _leaves(summary) if _numeric(value) and key not in units]
 
 
 def finalize(summary: Mapping, table: Mapping[str, str] | None = None) -> dict:
