@@ -147,8 +147,7 @@ def predict_recording(recording, medium: ResistiveMedium, method: str = "exact")
 def _without_repeated_points(lab: np.ndarray) -> np.ndarray:
     """Skeletons ``(frames, points, 2)`` whose frames with a repeated point (trackers
     sometimes emit one) are resampled by arclength to the same number of points."""
-    seg = np.linalg.norm(np.diff(lab, axis=1), axis=-1)
-    repeated = (seg <= 1e-12 * np.median(seg)).any(axis=1)
+    repeated = geometry.zero_length_segments(lab).any(axis=1)
     if repeated.any():
         lab = lab.copy()
         lab[repeated] = geometry.resample_by_arclength(lab[repeated], lab.shape[1])

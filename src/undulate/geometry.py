@@ -61,6 +61,13 @@ def segment_lengths(points: np.ndarray) -> np.ndarray:
     return np.linalg.norm(np.diff(points, axis=-2), axis=-1)
 
 
+def zero_length_segments(points: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
+    """True for each segment no longer than ``rtol`` times the median segment length of
+    all the polylines (repeated points), ``(..., points-1)``."""
+    length = segment_lengths(points)
+    return length <= rtol * np.median(length)
+
+
 def cumulative_arclength(points: np.ndarray) -> np.ndarray:
     """Arclength from the head at each point, ``(..., points)``, starting at 0."""
     seg = segment_lengths(points)

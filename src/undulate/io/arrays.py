@@ -22,6 +22,7 @@ from .recording import (
     Recording,
     length_scale,
     require_array_size,
+    require_real,
     require_regular_file,
 )
 
@@ -52,8 +53,7 @@ def read_npz(path, pixel_size: float | None = None) -> Recording:
     if xy.ndim != 3 or xy.shape[-1] != 2:
         raise FormatError(path, f"xy must have shape (frames, points, 2), got {xy.shape}")
     for name, array in (("t", t), ("xy", xy)):
-        if array.dtype.kind not in "fiu":
-            raise FormatError(path, f"array {name} must hold real numbers, holds {array.dtype}")
+        require_real(array, path, f"array {name}")
     scale = length_scale(units, path, pixel_size, what="xy")
     return Recording(t, xy.astype(float) * scale, source=str(path), metadata={"units": units})
 

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FormatError
-from .recording import Recording, parse_length, require_array_size
+from .recording import Recording, parse_length, require_array_size, require_real
 
 
 def read_hdf5(path, *, worm_id: str | None = None, pixel_size: float | None = None) -> Recording:
@@ -155,8 +155,7 @@ def _cropped(path, skeletons, pixel_size) -> Recording:
     if skeletons.ndim != 3 or skeletons.shape[-1] != 2:
         raise FormatError(path, f"/skeletons must be (frames, points, 2), got {skeletons.shape}")
     require_array_size(path, skeletons.shape)
-    if skeletons.dtype.kind not in "fiu":
-        raise FormatError(path, f"/skeletons must hold real numbers, holds {skeletons.dtype}")
+    require_real(skeletons, path, "/skeletons")
     xy = np.asarray(skeletons[()], dtype=float)
     rate = _attribute(skeletons, ("framerate", "fps")) or _attribute(
         skeletons.file, ("framerate", "fps")

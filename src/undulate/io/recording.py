@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import FormatError, InputError, ParameterError
+from ..errors import FormatError, InputError, ParameterError, require_positive
 
 #: Length units (to metres). "px" needs a pixel size.
 LENGTH_UNITS = {
@@ -73,7 +73,7 @@ def parse_length(text, what: str = "--pixel-size") -> float:
     string) is taken as metres, for library callers.
     """
     if isinstance(text, (int, float)) and not isinstance(text, bool):
-        return require_finite_positive(float(text), what)
+        return require_positive(what, text)
     raw = str(text).strip()
     body = raw[:-3].strip() if raw.lower().endswith("/px") else raw
     number = body.rstrip("abcdefghijklmnopqrstuvwxyzµμABCDEFGHIJKLMNOPQRSTUVWXYZ ")
@@ -86,9 +86,7 @@ def parse_length(text, what: str = "--pixel-size") -> float:
         value = float(number)
     except ValueError:
         raise ParameterError(f"{what} {raw!r} is not a length such as 4um") from None
-    return require_finite_positive(
-        value * LENGTH_UNITS.get(unit, LENGTH_UNITS.get(unit.lower())), what
-    )
+    return require_positive(what, value * LENGTH_UNITS.get(unit, LENGTH_UNITS.get(unit.lower())))
 
 
 def require_regular_file(path, limit: int | None = MAX_TEXT_BYTES) -> None:
@@ -124,10 +122,11 @@ def require_array_size(source, shape, what: str = "skeletons") -> None:
         )
 
 
-def require_finite_positive(value: float, what: str) -> float:
-    if not (np.isfinite(value) and value > 0):
-        raise ParameterError(f"{what} must be finite and > 0, got {value!r}")
-    return value
+def require_real(array, source, what: str) -> None:
+    """Refuse (FormatError) an array read from a file that does not hold real numbers:
+    complex, boolean, text or object data would be converted silently."""
+    if array.dtype.kind not in "fiu":
+        raise FormatError(source, f"{what} must hold real numbers, holds {array.dtype}")
 
 
 def length_scale(unit, source, pixel_size: float | None = None, what: str = "units") -> float:
@@ -237,8 +236,9 @@ class Recording:
         size)."""
         if not self.valid.any() or self.points < 2:
             return []
-        xy = self.xy[self.valid]
-        length = float(np.median(np.linalg.norm(np.diff(xy, axis=1), axis=-1).sum(axis=1)))
+        from ..geometry import body_length
+
+        length = float(np.median(body_length(self.xy[self.valid])))
         warnings = []
         low, high = PLAUSIBLE_BODY_LENGTH
         if not low <= length <= high:

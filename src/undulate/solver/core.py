@@ -139,16 +139,15 @@ def check_polylines(points: np.ndarray) -> None:
     coincident neighbouring points (a zero-length segment has no direction) and a
     segment that reverses between two frames (its mid-step direction, the mean of the two,
     is undefined: frames too far apart, or a head/tail swap)."""
-    seg = np.diff(points, axis=1)
-    length = np.hypot(seg[..., 0], seg[..., 1])
-    scale = np.median(length)
-    tiny = length <= 1e-12 * scale if scale > 0 else np.ones_like(length, dtype=bool)
+    tiny = geometry.zero_length_segments(points)
     if tiny.any():
         frame, m = np.argwhere(tiny)[0]
         raise InputError(
             f"frame {frame}: points {m} and {m + 1} coincide (a zero-length segment); "
             "resample the skeleton by arclength first"
         )
+    seg = np.diff(points, axis=1)
+    length = geometry.segment_lengths(points)
     mean = np.hypot(*np.moveaxis(seg[1:] + seg[:-1], -1, 0))
     reversed_ = mean <= 1e-6 * (length[1:] + length[:-1])
     if reversed_.any():
