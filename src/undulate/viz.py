@@ -97,10 +97,10 @@ def animate_worm(ds, path, fps: float = 25.0, every: int = 1) -> str:
 
     from .errors import ParameterError
     from .figures._common import subplots
+    from .io.output import ANIMATION_FORMATS, output_format
 
     path = Path(path)
-    if path.suffix.lower() not in (".gif", ".mp4"):
-        raise ParameterError(f"animations are .gif or .mp4, got {path.name}")
+    output_format(path, ANIMATION_FORMATS, "animation")
     x, y = (ds[v].values[::every] * 1e3 for v in ("x", "y"))
     fig, ax = subplots(figsize=(6, 4))
     pad = 0.2

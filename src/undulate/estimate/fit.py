@@ -76,17 +76,22 @@ def _upsample(t: np.ndarray, shapes: np.ndarray, substeps: int) -> np.ndarray:
     return (1 - w) * shapes[index] + w * shapes[index + 1]
 
 
+def _spline_along_body(shapes: np.ndarray, points: int) -> np.ndarray:
+    """Skeletons ``(frames, n, 2)`` resampled to ``points`` points equally spaced in the
+    point index, by cubic splines through the given points."""
+    from scipy.interpolate import CubicSpline
+
+    n = shapes.shape[1]
+    return CubicSpline(np.arange(n), shapes, axis=1)(np.linspace(0, n - 1, points))
+
+
 def _refine_along_body(shapes: np.ndarray, factor: int) -> np.ndarray:
     """Skeletons with ``factor`` times as many segments, by cubic splines through the
     points (which are equally spaced in arclength after preprocessing), so the solver's
     O(h^2) discretisation error of a coarse tracker skeleton does not bias K."""
     if factor == 1:
         return shapes
-    from scipy.interpolate import CubicSpline
-
-    n = shapes.shape[1]
-    fine = np.linspace(0, n - 1, factor * (n - 1) + 1)
-    return CubicSpline(np.arange(n), shapes, axis=1)(fine)
+    return _spline_along_body(shapes, factor * (shapes.shape[1] - 1) + 1)
 
 
 def _build(prep: Prepared, window: float, substeps: int, refine: int) -> _Problem:
@@ -139,13 +144,9 @@ def _coarser(prep: Prepared, points: int) -> Prepared:
     (every other point exactly when ``points = (n + 1) / 2``)."""
     from dataclasses import replace
 
-    from scipy.interpolate import CubicSpline
-
-    n = prep.xy.shape[1]
     present = np.isfinite(prep.xy).all(axis=(1, 2))
     coarse = np.full((len(prep.xy), points, 2), np.nan)
-    spline = CubicSpline(np.arange(n), prep.xy[present], axis=1)
-    coarse[present] = spline(np.linspace(0, n - 1, points))
+    coarse[present] = _spline_along_body(prep.xy[present], points)
     return replace(prep, xy=coarse)
 
 

@@ -32,16 +32,14 @@ def new_figure(figsize=None):
 def save_figure(fig, out_dir, name: str) -> list[str]:
     """Write ``fig`` as NAME.png and NAME.svg in ``out_dir`` (each atomically); returns
     the paths."""
-    from ..io.output import atomic_path
+    from ..viz import save
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
     for ext in ("png", "svg"):
         path = out / f"{name}.{ext}"
-        with atomic_path(path) as temp:
-            fig.savefig(temp, dpi=150 if ext == "png" else None, bbox_inches="tight")
-        paths.append(str(path))
+        paths.append(save(fig, path, dpi=150 if ext == "png" else None))
     return paths
 
 
