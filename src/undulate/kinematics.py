@@ -80,23 +80,7 @@ def gait(points, time, transient: float = 0.0, axis_angle=None, region=(0.15, 0.
     frequency_fft = float(freqs[1:][np.argmax(spectrum[1:])])
     coherence = float(np.abs(np.mean(np.exp(1j * steps))))
     problem = _no_gait(amplitude, frequency, frequency_fft, coherence, float(t[-1] - t[0]))
-    if problem:
-        return {
-            "frequency": None,
-            "frequency_fft": None,
-            "wavelength": None,
-            "speed": speed,
-            "amplitude": amplitude,
-            "wave_direction": None,
-            "speed_over_wave_speed": None,
-            "body_length": L,
-            "transient": float(transient),
-            "frames": len(t),
-            "duration_analysed": float(t[-1] - t[0]),
-            "wave_coherence": coherence,
-            "warnings": [f"no gait: {problem}; frequency and wavelength are not defined"],
-        }
-    return {
+    result = {
         "frequency": frequency,
         "frequency_fft": frequency_fft,
         "wavelength": float(wavelength),
@@ -112,6 +96,20 @@ def gait(points, time, transient: float = 0.0, axis_angle=None, region=(0.15, 0.
         "wave_coherence": coherence,
         "warnings": [],
     }
+    if problem:
+        result.update(
+            dict.fromkeys(
+                (
+                    "frequency",
+                    "frequency_fft",
+                    "wavelength",
+                    "wave_direction",
+                    "speed_over_wave_speed",
+                )
+            )
+        )
+        result["warnings"] = [f"no gait: {problem}; frequency and wavelength are not defined"]
+    return result
 
 
 #: Below this mid-body curvature amplitude (kappa L) the body is not undulating.
