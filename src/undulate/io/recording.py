@@ -246,13 +246,13 @@ class Recording:
                 f"{self.source}: median body length {length:.3g} m is outside "
                 f"{low:g}-{high:g} m; check the units or the pixel size"
             )
-        runs_ = [(a, b) for a, b in runs(self.valid) if b - a >= 2]
-        if runs_:
+        segments = self.segments()
+        if segments:
             centroid = self.xy.mean(axis=1)
             speeds = np.concatenate(
                 [
-                    np.linalg.norm(np.diff(centroid[a:b], axis=0), axis=1) / np.diff(self.t[a:b])
-                    for a, b in runs_
+                    np.linalg.norm(np.diff(centroid[s], axis=0), axis=1) / np.diff(self.t[s])
+                    for s in segments
                 ]
             )
             fastest = float(np.median(speeds))
