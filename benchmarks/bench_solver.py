@@ -32,8 +32,10 @@ def main(argv=None):
     import numba
 
     from undulate import gaits
+    from undulate.bodies import filament
     from undulate.media import ResistiveMedium
     from undulate.solver import solve_shapes
+    from undulate.solver.reference import solve_elements_numpy
 
     gait = gaits.celegans_crawl(n_points=args.points)
     shapes = np.ascontiguousarray(gait.shapes(gait.times(args.frames / 100, 100)))
@@ -45,7 +47,7 @@ def main(argv=None):
     n_exact = shapes.shape[0] - 1
     t_exact = best_time(lambda: solve_shapes(shapes, medium), args.repeats)
     sub = shapes[: args.numpy_frames + 1]
-    t_numpy = best_time(lambda: solve_shapes(sub, medium, method="numpy"), args.repeats)
+    t_numpy = best_time(lambda: solve_elements_numpy(filament(sub, medium)), args.repeats)
     rel = shapes[: args.relaxation_frames + 1]
     t_relax = best_time(
         lambda: solve_shapes(rel, medium, method="relaxation", tolerance=args.tolerance), 1

@@ -25,7 +25,7 @@ from undulate.cli import main
 from undulate.errors import FormatError, InputError, ParameterError
 from undulate.io import Recording, read_recording, write_npz, write_wcon
 from undulate.media import ResistiveMedium
-from undulate.solver import solve_shapes
+from undulate.solver import METHODS, solve_shapes
 from undulate.summary import missing_units
 
 
@@ -109,7 +109,7 @@ def test_coincident_points_name_the_frame_and_point():
     shapes = np.zeros((3, 5, 2))
     shapes[..., 0] = np.linspace(0, 1, 5)
     shapes[1, 3] = shapes[1, 2]
-    for method in ("exact", "numpy", "relaxation"):
+    for method in METHODS:
         with pytest.raises(InputError, match="frame 1: points 2 and 3 coincide"):
             solve_shapes(shapes, ResistiveMedium.from_K(2), method=method)
 

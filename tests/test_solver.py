@@ -12,6 +12,7 @@ from undulate.bodies import filament, spheres
 from undulate.errors import InputError, ParameterError
 from undulate.media import AGAR, WATER, ResistiveMedium
 from undulate.solver import integrate_poses, simulate, solve_elements, solve_shapes
+from undulate.solver.reference import solve_elements_numpy
 
 ALL_GAITS = sorted(gaits.BUILTIN)
 
@@ -171,7 +172,7 @@ def test_numpy_path_and_generic_elements_agree_with_the_fused_kernel():
     shapes = gait.shapes(gait.times(0.5, 30))
     fused = solve_shapes(shapes, WATER).twists
     np.testing.assert_allclose(
-        solve_shapes(shapes, WATER, method="numpy").twists, fused, rtol=1e-9, atol=1e-18
+        solve_elements_numpy(filament(shapes, WATER)), fused, rtol=1e-9, atol=1e-18
     )
     np.testing.assert_allclose(
         solve_elements(filament(shapes, WATER)).twists, fused, rtol=1e-9, atol=1e-18
@@ -273,3 +274,28 @@ def test_links_reject_mismatched_angles():
 
     with pytest.raises(InputError, match="3 link lengths need 2 joint angles"):
         links(np.zeros((4, 3)), [1, 1, 1])
+
+
+def test_local_assembly_is_the_dense_assembly_with_block_diagonal_resistance():
+    """The compiled element-by-element sums equal G^T R G, -G^T R d, d^T R d with R the
+    block-diagonal matrix of the tensors C_m built independently by the reference."""
+    from undulate.solver.assembly import dense_system, local_systems
+    from undulate.solver.reference import resistance_tensors
+
+    gait = gaits.celegans_crawl(n_points=21)
+    body = filament(gait.shapes(gait.times(0.3, 20)), ResistiveMedium.from_K(7.0))
+    C = resistance_tensors(body)
+    steps, count = C.shape[:2]
+    R = np.zeros((steps, 2 * count, 2 * count))
+    for m in range(count):
+        R[:, 2 * m : 2 * m + 2, 2 * m : 2 * m + 2] = C[:, m]
+    dense = dense_system(body.positions, body.displacements, R)
+    local = local_systems(*body._fields())
+    for mine, theirs in zip(local, dense, strict=True):
+        np.testing.assert_allclose(mine, theirs, rtol=1e-12, atol=1e-12 * np.abs(theirs).max())
+
+
+def test_the_numpy_method_is_no_longer_a_solver_option():
+    gait = gaits.celegans_swim(n_points=9)
+    with pytest.raises(ParameterError, match="method must be one of"):
+        solve_shapes(gait.shapes(gait.times(1.0, 5)), WATER, method="numpy")

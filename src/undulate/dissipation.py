@@ -20,7 +20,7 @@ import numpy as np
 
 from .bodies import CoupledElements, DragElements
 from .errors import InputError
-from .solver.reference import generator_matrices, resistance_tensors
+from .solver.assembly import dense_system, local_systems
 
 
 @dataclass(frozen=True)
@@ -52,24 +52,16 @@ class Quadratic:
 
 
 def quadratic(body: DragElements | CoupledElements) -> Quadratic:
-    """The dissipation quadratic of every step of a body from :mod:`undulate.bodies`."""
-    G = generator_matrices(np.asarray(body.positions, dtype=float))
-    d = np.asarray(body.displacements, dtype=float)
-    steps, count = d.shape[:2]
+    """The dissipation quadratic of every step of a body from :mod:`undulate.bodies`,
+    from the same assembly the solver uses (:mod:`undulate.solver.assembly`)."""
     if isinstance(body, CoupledElements):
-        Gf = G.reshape(steps, 2 * count, 3)
-        R = np.asarray(body.resistance, dtype=float)
-        A = np.einsum("kim,kij,kjn->kmn", Gf, R, Gf)
-        Rd = np.einsum("kij,kj->ki", R, d.reshape(steps, -1))
-        b = -np.einsum("kim,ki->km", Gf, Rd)
-        c = np.einsum("ki,ki->k", d.reshape(steps, -1), Rd)
+        A, b, c = dense_system(
+            np.asarray(body.positions, dtype=float),
+            np.asarray(body.displacements, dtype=float),
+            np.asarray(body.resistance, dtype=float),
+        )
     else:
-        C = resistance_tensors(body)
-        CG = C @ G
-        Cd = np.einsum("kmij,kmj->kmi", C, d)
-        A = np.einsum("kmji,kmjn->kin", G, CG)
-        b = -np.einsum("kmji,kmj->ki", G, Cd)
-        c = np.einsum("kmi,kmi->k", d, Cd)
+        A, b, c = local_systems(*(np.ascontiguousarray(x, dtype=float) for x in body._fields()))
     if not (np.isfinite(A).all() and np.isfinite(b).all()):
         raise InputError("the body has non-finite drag elements")
     return Quadratic(A, b, c)

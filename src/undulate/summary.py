@@ -86,9 +86,13 @@ WORM_UNITS = {
     "body_length": "m",
     "transient": "s",
     "duration_analysed": "s",
+    # solver counters (neuromech.kernels.COUNTER_NAMES)
     "newton_iterations": "1",
     "jacobian_builds": "1",
-    "factorizations": "1",
+    "lu_factorisations": "1",
+    "newton_divergences": "1",
+    "step_retries": "1",
+    "mechanics_steps": "1",
 }
 
 #: ``undulate estimate-k``.

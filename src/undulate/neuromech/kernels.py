@@ -1,24 +1,173 @@
-"""Compiled kernels of the BBC worm: body forces, the implicit (BDF) mechanics step with a
-banded finite-difference Jacobian, and the operator-split neural update (Numba, cached).
+"""Compiled kernels of the BBC worm: body forces, the implicit (BDF) mechanics step solved
+by Newton's method with an exact banded Jacobian, and the operator-split neural update
+(Numba, cached).
 
 State ``z`` is flat, ``(x_0, y_0, phi_0, x_1, ...)``. The mechanics are the overdamped DAE
 ``r(z, zdot) = f(z, zdot) - zdot = 0`` (damping makes f depend on zdot). A step of length h
-solves ``r(z, (a z - b) / h) = 0`` for z by Newton's method: BDF1 (backward Euler,
-``a = 1, b = z_n``) or BDF2 (``a = 3/2, b = 2 z_n - z_{n-1}/2``). Rod i couples to rods
-i +- 1 only, so the Jacobian is banded (5 sub- and super-diagonals); it is built by finite
-differences with 9 column colours and factorised by banded Gaussian elimination.
-The Jacobian is exact to rounding: each colour is one complex-step evaluation,
-``J e = Im r(z + i eps e) / eps`` (Squire & Trapp 1998; Martins et al. 2003), which the
-finite differences it replaces could not match on this badly conditioned system (in water
-the scaled condition number is about 1e11 and Newton stalled).
+solves ``r(z, (gamma z - base) / h) = 0`` for z by Newton's method: BDF1 (backward Euler,
+``gamma = 1, base = z_n``) or BDF2 (``gamma = 3/2, base = 2 z_n - z_{n-1}/2``).
+
+**Jacobian.** Rod i couples to rods i +- 1 only, so the Jacobian is banded (5 sub- and
+super-diagonals). It is exact to rounding: 9 column colours (rods three apart never
+interact), each one complex-step evaluation ``J e = Im r(z + i eps e) / eps`` (Squire &
+Trapp 1998; Martins et al. 2003). Finite differences could not match it on this badly
+conditioned system (in water the scaled condition number is about 1e11 and Newton
+stalled).
+
+**Factorisation.** Banded LU with partial pivoting (the upper band widens to 10, as in
+LAPACK's ``gbtrf``): no row of the step matrix is diagonally dominant in water or on agar,
+so elimination without row exchanges has no stability guarantee.
+
+**Newton.** Simplified Newton: the factorisation is kept while it serves (same h and
+gamma) and rebuilt when an attempt runs out of iterations; an attempt whose updates blow
+up (not finite, over a body length, or a thousand times the smallest so far) is aborted
+at once and restarted from the predictor. Full Newton converges quadratically, simplified
+Newton linearly (tests/test_worm_newton.py). Every Jacobian build, factorisation,
+iteration, divergence and step retry is counted in the workspace's ``counters`` (see the
+``COUNT_*`` indices).
+
+All parameters arrive as named tuples (:class:`Mechanics`, :class:`Integrator`,
+:class:`BCircuitArrays`, :class:`RelayDrive`), the evolving state as :class:`WormState`.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 BAND = 5  # sub/super-diagonals of the Jacobian
+UPPER = 2 * BAND  # super-diagonals of U after partial pivoting
+
+#: Indices of ``Workspace.counters``.
+(
+    COUNT_ITERATIONS,
+    COUNT_JACOBIANS,
+    COUNT_FACTORISATIONS,
+    COUNT_DIVERGED,
+    COUNT_RETRIES,
+    COUNT_STEPS,
+) = range(6)
+COUNTER_NAMES = (
+    "newton_iterations",
+    "jacobian_builds",
+    "lu_factorisations",
+    "newton_divergences",
+    "step_retries",
+    "mechanics_steps",
+)
+
+#: Outcomes of one Newton attempt (:func:`_newton`).
+CONVERGED, DIVERGED, STALLED, SINGULAR = range(4)
+#: Largest scaled Newton update (body lengths or rad) before an attempt counts as diverged:
+#: no step of the body moves it by a body length.
+MAX_UPDATE = 1.0
+#: An update this many times larger than the smallest one of the attempt so far ends it
+#: as diverged (iterates that have left the basin of convergence).
+DIVERGENCE_GROWTH = 1e3
+
+
+class Springs(NamedTuple):
+    """Element constants (spec 1.3). Scalars only: compiled helpers take it by value
+    without the reference counting that arrays would cost in the innermost loop."""
+
+    k_passive: float  # k_pe, lateral spring (N/m)
+    d_passive: float  # d_pe, lateral damper (N s/m)
+    k_active: float  # k_ae, muscle spring at full activation (N/m)
+    d_active: float  # d_ae, muscle damper at full activation (N s/m)
+    k_diagonal: float  # k_de, diagonal spring (N/m)
+    d_diagonal: float  # d_de, diagonal damper (N s/m)
+
+
+class Mechanics(NamedTuple):
+    """The body in its medium, as the kernels read it (SI units; per-segment arrays have
+    ``segments`` entries, per-rod arrays ``segments + 1``)."""
+
+    radii: np.ndarray  # R_i, rod half-lengths (m), per rod
+    rest_lateral: np.ndarray  # L0, lateral rest lengths (m), per segment
+    rest_diagonal: np.ndarray  # LD0, diagonal rest lengths (m), per segment
+    rest_contracted: np.ndarray  # L_min, fully contracted muscle rest lengths (m)
+    springs: Springs
+    c_par: float  # tangential drag per rod end (N s/m)
+    c_perp: float  # normal drag per rod end (N s/m)
+    angular_factor: np.ndarray  # G_i, rod angular rate per unit torque-like sum (1/(N s m))
+    scale: np.ndarray  # scale of each state entry (m, m, rad), for tolerances and steps
+
+
+class Integrator(NamedTuple):
+    """Time stepping of the mechanics."""
+
+    dt: float  # neural (operator-splitting) step, s
+    substeps: int  # implicit mechanics steps per neural step
+    order: int  # 1 backward Euler, 2 BDF2
+    tolerance: float  # Newton tolerance on the scaled update
+
+
+class BCircuitArrays(NamedTuple):
+    """The B circuit (dimensionless currents) as per-segment and per-unit arrays."""
+
+    segment_length: float  # m
+    shape_comp: np.ndarray  # per segment
+    tail_comp: np.ndarray  # per unit
+    sr_gain: np.ndarray  # per unit
+    sr_units: int
+    i_avb: float
+    i_bias: float
+    hysteresis: float
+    nmj: np.ndarray  # per segment
+    tau_m: float  # muscle time constant, s
+    dorsal_long: float  # dorsal receptor factor when the segment is stretched
+    dorsal_short: float  # ... and when it is compressed
+
+
+class RelayDrive(NamedTuple):
+    """The Niebur-Erdos-style head oscillator and bend relay."""
+
+    head_segments: int
+    frequency: float  # Hz
+    gain: float
+    delay_steps: int  # relay delay in neural steps
+    amplitude: float
+    tau_m: float  # s
+
+
+class WormState(NamedTuple):
+    """The evolving state, updated in place: rods ``z`` and the previous step ``z_prev``
+    (for BDF2), neurons (``s_db``, ``s_vb``), muscles (``m_d``, ``m_v``) and
+    ``restart`` (1.0 when the next step must start BDF2 afresh)."""
+
+    z: np.ndarray
+    z_prev: np.ndarray
+    s_db: np.ndarray
+    s_vb: np.ndarray
+    m_d: np.ndarray
+    m_v: np.ndarray
+    restart: np.ndarray  # (1,)
+
+
+class Workspace(NamedTuple):
+    """Scratch kept between steps and calls: lateral lengths ``(segments, 2)``, the
+    Jacobian / LU ``(m, m)``, its pivots, its validity record (valid, h, gamma) and the
+    counters."""
+
+    lengths: np.ndarray
+    J: np.ndarray
+    pivots: np.ndarray
+    lu_for: np.ndarray
+    counters: np.ndarray
+
+
+def workspace(mech: Mechanics) -> Workspace:
+    """A fresh workspace for the body of ``mech``."""
+    m = mech.scale.shape[0]
+    return Workspace(
+        np.empty((mech.rest_lateral.shape[0], 2)),
+        np.zeros((m, m)),
+        np.zeros(m, dtype=np.int64),
+        np.zeros(3),
+        np.zeros(len(COUNTER_NAMES), dtype=np.int64),
+    )
 
 
 @njit(cache=True, error_model="numpy")
@@ -31,14 +180,10 @@ def _element(px, py, qx, qy, vpx, vpy, vqx, vqy):
 
 
 @njit(cache=True, error_model="numpy")
-def body_residual(z, zdot, act_d, act_v, R, L0, LD0, Lmin, k, c_par, c_perp, G, out, lengths):
-    """``out = f(z, zdot) - zdot`` for the BBC body with muscle activations ``act_d``,
-    ``act_v`` (per segment); ``lengths`` receives the dorsal and ventral lateral element
-    lengths ``(segments, 2)``. ``k`` = (k_pe, d_pe, k_ae, d_ae, k_de, d_de); ``c_par``,
-    ``c_perp`` are per rod end; ``G`` the per-rod angular factor (spec section 1.4)."""
-    n = R.shape[0]
-    ends = np.empty((n, 8), dtype=z.dtype)  # dorsal x, y, ventral x, y, dorsal v, ventral v
-    for i in range(n):
+def _rod_ends(z, zdot, R, ends):
+    """Dorsal and ventral end positions and velocities of every rod into ``ends``
+    ``(rods, 8)``: dorsal x, y, ventral x, y, dorsal vx, vy, ventral vx, vy."""
+    for i in range(R.shape[0]):
         c, s = np.cos(z[3 * i + 2]), np.sin(z[3 * i + 2])
         x, y = z[3 * i], z[3 * i + 1]
         xd, yd, wd = zdot[3 * i], zdot[3 * i + 1], zdot[3 * i + 2]
@@ -47,6 +192,34 @@ def body_residual(z, zdot, act_d, act_v, R, L0, LD0, Lmin, k, c_par, c_perp, G, 
         ends[i, 2], ends[i, 3] = x - r * c, y - r * s
         ends[i, 4], ends[i, 5] = xd - r * wd * s, yd + r * wd * c
         ends[i, 6], ends[i, 7] = xd + r * wd * s, yd - r * wd * c
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _lateral_tension(springs, rest, contracted, ell, rate, a):
+    """Tension (N) of a lateral element of length ``ell`` lengthening at ``rate``, rest
+    length ``rest`` and fully contracted rest length ``contracted``: passive
+    spring-damper with the quartic stiffening on stretch, plus muscle of activation a
+    (spec 1.3)."""
+    stretch = ell - rest
+    F = -springs.k_passive * stretch - springs.d_passive * rate
+    if stretch.real > 0:
+        F += springs.k_passive * (2 * stretch) ** 4
+    if a > 0:
+        active_rest = rest - a * (rest - contracted)
+        F += springs.k_active * a * (active_rest - ell) - springs.d_active * a * rate
+    return F
+
+
+@njit(cache=True, error_model="numpy")
+def body_residual(z, zdot, act_d, act_v, mech, out, lengths):
+    """``out = f(z, zdot) - zdot`` for the BBC body with muscle activations ``act_d``,
+    ``act_v`` (per segment); ``lengths`` receives the dorsal and ventral lateral element
+    lengths ``(segments, 2)``. Works for real or complex ``z`` (complex steps)."""
+    R, L0, LD0, L_min = mech.radii, mech.rest_lateral, mech.rest_diagonal, mech.rest_contracted
+    sp = mech.springs
+    n = R.shape[0]
+    ends = np.empty((n, 8), dtype=z.dtype)
+    _rod_ends(z, zdot, R, ends)
     force = np.zeros((n, 4), dtype=z.dtype)  # dorsal fx, fy, ventral fx, fy
     for i in range(n - 1):
         # element e joins end ``near`` of rod i to end ``far`` of rod i+1 (0 dorsal, 2
@@ -68,20 +241,22 @@ def body_residual(z, zdot, act_d, act_v, R, L0, LD0, Lmin, k, c_par, c_perp, G, 
             if e < 2:
                 lengths[i, e] = ell
                 a = act_d[i] if e == 0 else act_v[i]
-                stretch = ell - L0[i]
-                F = k[0] * (-stretch) - k[1] * rate
-                if stretch.real > 0:
-                    F += k[0] * (2 * stretch) ** 4
-                if a > 0:
-                    rest = L0[i] - a * (L0[i] - Lmin[i])
-                    F += k[2] * a * (rest - ell) - k[3] * a * rate
+                F = _lateral_tension(sp, L0[i], L_min[i], ell, rate, a)
             else:
-                F = k[4] * (LD0[i] - ell) - k[5] * rate
+                F = sp.k_diagonal * (LD0[i] - ell) - sp.d_diagonal * rate
             force[i + 1, far] += F * ex
             force[i + 1, far + 1] += F * ey
             force[i, near] -= F * ex
             force[i, near + 1] -= F * ey
-    for i in range(n):
+    _drag_response(z, zdot, force, mech.c_par, mech.c_perp, mech.angular_factor, out)
+
+
+@njit(cache=True, error_model="numpy")
+def _drag_response(z, zdot, force, c_par, c_perp, G, out):
+    """``out = f - zdot`` from the end forces ``(rods, 4)``: each rod moves against its
+    normal and tangential drag and turns at ``G`` times the end-force couple
+    (spec 1.4)."""
+    for i in range(G.shape[0]):
         c, s = np.cos(z[3 * i + 2]), np.sin(z[3 * i + 2])
         fdn = force[i, 0] * c + force[i, 1] * s
         fvn = force[i, 2] * c + force[i, 3] * s
@@ -95,51 +270,71 @@ def body_residual(z, zdot, act_d, act_v, R, L0, LD0, Lmin, k, c_par, c_perp, G, 
 
 
 @njit(cache=True, error_model="numpy")
-def _step_residual(z, gamma, base, h, act_d, act_v, p, out, lengths, zdot):
-    """Residual of the implicit step at trial state z: ``zdot = (gamma z - base) / h``;
-    ``p`` = (R, L0, LD0, Lmin, k, c_par, c_perp, G)."""
+def _step_residual(z, gamma, base, h, act_d, act_v, mech, out, lengths, zdot):
+    """Residual of the implicit step at trial state z: ``zdot = (gamma z - base) / h``."""
     for j in range(z.shape[0]):
         zdot[j] = (gamma * z[j] - base[j]) / h
-    body_residual(
-        z, zdot, act_d, act_v, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], out, lengths
-    )
+    body_residual(z, zdot, act_d, act_v, mech, out, lengths)
 
 
 @njit(cache=True, error_model="numpy")
-def _banded_lu(A, n):
-    """In-place LU of a banded matrix (no pivoting; the implicit-step matrix is dominated
-    by its diagonal); returns False on a zero pivot."""
-    for kk in range(n):
-        if A[kk, kk] == 0.0:
+def banded_lu(A, pivots):
+    """In-place LU with partial pivoting of a matrix ``(n, n)`` with BAND sub- and
+    super-diagonals (U gets UPPER = 2 BAND super-diagonals, L stays within BAND).
+
+    Row exchanges are applied to the not yet eliminated columns only, and the multipliers
+    of column k stay where step k left them (LAPACK ``gbtf2`` order), so
+    :func:`banded_solve` replays exchange and elimination column by column. Returns False
+    on an exactly singular pivot."""
+    n = A.shape[0]
+    for k in range(n):
+        last = min(n, k + BAND + 1)
+        p = k
+        for i in range(k + 1, last):
+            if abs(A[i, k]) > abs(A[p, k]):
+                p = i
+        pivots[k] = p
+        if A[p, k] == 0.0:
             return False
-        for i in range(kk + 1, min(n, kk + BAND + 1)):
-            f = A[i, kk] / A[kk, kk]
-            A[i, kk] = f
-            for j in range(kk + 1, min(n, kk + BAND + 1)):
-                A[i, j] -= f * A[kk, j]
+        right = min(n, k + UPPER + 1)
+        if p != k:
+            for j in range(k, right):
+                A[k, j], A[p, j] = A[p, j], A[k, j]
+        for i in range(k + 1, last):
+            f = A[i, k] / A[k, k]
+            A[i, k] = f
+            if f != 0.0:
+                for j in range(k + 1, right):
+                    A[i, j] -= f * A[k, j]
     return True
 
 
 @njit(cache=True, error_model="numpy")
-def _banded_solve(A, n, b):
-    for i in range(n):
-        for j in range(max(0, i - BAND), i):
-            b[i] -= A[i, j] * b[j]
+def banded_solve(A, pivots, b):
+    """Solve with the factors of :func:`banded_lu`, in place on ``b``."""
+    n = A.shape[0]
+    for k in range(n):
+        p = pivots[k]
+        if p != k:
+            b[k], b[p] = b[p], b[k]
+        for i in range(k + 1, min(n, k + BAND + 1)):
+            b[i] -= A[i, k] * b[k]
     for i in range(n - 1, -1, -1):
-        for j in range(i + 1, min(n, i + BAND + 1)):
+        for j in range(i + 1, min(n, i + UPPER + 1)):
             b[i] -= A[i, j] * b[j]
         b[i] /= A[i, i]
 
 
 @njit(cache=True, error_model="numpy")
-def _jacobian(x, gamma, base, h, act_d, act_v, p, scale, J):
-    """Exact banded Jacobian of the step residual by complex steps, 9 colours (rods three
-    apart never interact), factorised in place; False on a zero pivot."""
+def step_jacobian(x, gamma, base, h, act_d, act_v, mech, J):
+    """Exact banded Jacobian of the step residual at x by complex steps, 9 colours
+    (rods three apart never interact), into ``J`` (zeroed first)."""
     m = x.shape[0]
     n_rods = m // 3
+    scale = mech.scale
     out_c = np.empty(m, dtype=np.complex128)
     zdot_c = np.empty(m, dtype=np.complex128)
-    lengths_c = np.empty((p[1].shape[0], 2), dtype=np.complex128)
+    lengths_c = np.empty((mech.rest_lateral.shape[0], 2), dtype=np.complex128)
     base_c = base.astype(np.complex128)
     J[:, :] = 0.0
     for colour in range(9):
@@ -147,291 +342,318 @@ def _jacobian(x, gamma, base, h, act_d, act_v, p, scale, J):
         xc = x.astype(np.complex128)
         for rod in range(shift, n_rods, 3):
             xc[3 * rod + comp] += 1j * 1e-30 * scale[3 * rod + comp]
-        _step_residual(xc, gamma, base_c, h, act_d, act_v, p, out_c, lengths_c, zdot_c)
+        _step_residual(xc, gamma, base_c, h, act_d, act_v, mech, out_c, lengths_c, zdot_c)
         for rod in range(shift, n_rods, 3):
             col = 3 * rod + comp
             for row in range(max(0, 3 * rod - 3), min(m, 3 * rod + 6)):
                 J[row, col] = out_c[row].imag / (1e-30 * scale[col])
-    return _banded_lu(J, m)
 
 
 @njit(cache=True, error_model="numpy")
-def implicit_step(z, z_prev, order, h, act_d, act_v, p, scale, tol, lengths, J, info):
-    """One BDF step of length h from ``z`` (with ``z_prev`` for BDF2); returns
-    (new state, Newton iterations, converged).
+def _refactorise(x, gamma, base, h, act_d, act_v, mech, work):
+    """Build and factorise the Jacobian at x, counting both; False if singular."""
+    work.lu_for[0] = 0.0
+    step_jacobian(x, gamma, base, h, act_d, act_v, mech, work.J)
+    work.counters[COUNT_JACOBIANS] += 1
+    work.counters[COUNT_FACTORISATIONS] += 1
+    if not banded_lu(work.J, work.pivots):
+        return False
+    work.lu_for[0], work.lu_for[1], work.lu_for[2] = 1.0, h, gamma
+    return True
 
-    ``J`` holds an LU factorisation valid for the step size and BDF coefficient in
-    ``info`` = (valid, h, gamma): it is reused (simplified Newton) while Newton converges
-    within four iterations and rebuilt otherwise.
-    """
-    m = z.shape[0]
-    if order == 2:
-        gamma, base, x = 1.5, 2.0 * z - 0.5 * z_prev, 2.0 * z - z_prev
-    else:
-        gamma, base, x = 1.0, z.copy(), z.copy()
+
+@njit(cache=True, error_model="numpy")
+def _scaled_update(x, delta, scale):
+    """``x -= delta``; returns max |delta_j| / scale_j, or inf if any entry is not finite."""
+    worst = 0.0
+    for j in range(x.shape[0]):
+        x[j] -= delta[j]
+        change = abs(delta[j]) / scale[j]
+        if not change < np.inf:
+            return np.inf
+        worst = max(worst, change)
+    return worst
+
+
+@njit(cache=True, error_model="numpy")
+def _newton(x, gamma, base, h, act_d, act_v, mech, tolerance, work, max_iterations, fresh, updates):
+    """Newton iterations on the step residual from x (in place) with the factorisation in
+    ``work`` (simplified Newton), or with one rebuilt at every iterate when ``fresh``
+    (full Newton, for tests). The scaled update norms go to ``updates`` (as many as it
+    holds); ``work.lengths`` ends at the last iterate.
+
+    An update that is not finite, larger than MAX_UPDATE, or DIVERGENCE_GROWTH times the
+    smallest update of the attempt ends it at once as DIVERGED. The contraction rate
+    itself is not used to stop: in water a kept factorisation often gives a non-monotone
+    but convergent sequence, and stopping at ``theta >= 1`` (Hairer & Wanner 1996, sec.
+    IV.8) cost 60 % more wall time through extra factorisations and step retries.
+    Returns (outcome, iterations): CONVERGED (an update below ``tolerance``), DIVERGED,
+    STALLED (out of iterations) or SINGULAR."""
+    m = x.shape[0]
     out = np.empty(m)
     zdot = np.empty(m)
-    iterations = 0
-    reuse = info[0] == 1.0 and info[1] == h and info[2] == gamma
+    _step_residual(x, gamma, base, h, act_d, act_v, mech, out, work.lengths, zdot)
+    smallest = np.inf
+    for it in range(max_iterations):
+        if fresh and not _refactorise(x, gamma, base, h, act_d, act_v, mech, work):
+            return SINGULAR, it
+        banded_solve(work.J, work.pivots, out)
+        worst = _scaled_update(x, out, mech.scale)
+        work.counters[COUNT_ITERATIONS] += 1
+        if it < updates.shape[0]:
+            updates[it] = worst
+        if not worst <= MAX_UPDATE:
+            return DIVERGED, it + 1
+        if not worst < DIVERGENCE_GROWTH * smallest:
+            return DIVERGED, it + 1
+        smallest = min(smallest, worst)
+        _step_residual(x, gamma, base, h, act_d, act_v, mech, out, work.lengths, zdot)
+        if worst < tolerance:
+            return CONVERGED, it + 1
+    return STALLED, max_iterations
+
+
+@njit(cache=True, error_model="numpy")
+def _bdf(z, z_prev, order):
+    """BDF coefficient gamma, the history term ``base`` and the predictor of a step."""
+    if order == 2:
+        return 1.5, 2.0 * z - 0.5 * z_prev, 2.0 * z - z_prev
+    return 1.0, z.copy(), z.copy()
+
+
+@njit(cache=True, error_model="numpy")
+def implicit_step(z, z_prev, order, h, act_d, act_v, mech, tolerance, work):
+    """One BDF step of length h from ``z`` (with ``z_prev`` for BDF2); returns
+    (new state, converged).
+
+    The factorisation in ``work`` is reused (simplified Newton) while it was made for
+    this h and gamma; an attempt that stalls is continued from its last good iterate
+    with a fresh factorisation, one that diverges is restarted from the predictor with
+    one, up to three attempts.
+    """
+    gamma, base, start = _bdf(z, z_prev, order)
+    x = start.copy()
+    no_record = np.empty(0)
+    lu = work.lu_for
+    reuse = lu[0] == 1.0 and lu[1] == h and lu[2] == gamma
     for _attempt in range(3):
-        if not reuse:
-            info[0] = 0.0
-            if not _jacobian(x, gamma, base, h, act_d, act_v, p, scale, J):
-                return x, iterations, False
-            info[0], info[1], info[2] = 1.0, h, gamma
-        _step_residual(x, gamma, base, h, act_d, act_v, p, out, lengths, zdot)
-        for _ in range(6 if reuse else 8):
-            iterations += 1
-            delta = out.copy()
-            _banded_solve(J, m, delta)
-            worst = 0.0
-            for j in range(m):
-                x[j] -= delta[j]
-                change = abs(delta[j]) / scale[j]
-                if not change < np.inf:  # NaN or inf: this attempt has failed
-                    worst = np.inf
-                    break
-                worst = max(worst, change)
-            if not worst < np.inf:
-                break
-            _step_residual(x, gamma, base, h, act_d, act_v, p, out, lengths, zdot)
-            if worst < tol:
-                return x, iterations, True
-        if not worst < np.inf:
-            x = 2.0 * z - z_prev if order == 2 else z.copy()
+        if not reuse and not _refactorise(x, gamma, base, h, act_d, act_v, mech, work):
+            return x, False
+        outcome, _ = _newton(
+            x,
+            gamma,
+            base,
+            h,
+            act_d,
+            act_v,
+            mech,
+            tolerance,
+            work,
+            6 if reuse else 8,
+            False,
+            no_record,
+        )
+        if outcome == CONVERGED:
+            return x, True
+        if outcome == DIVERGED:
+            work.counters[COUNT_DIVERGED] += 1
+            x[:] = start
         reuse = False
-    return x, iterations, False
+    return x, False
 
 
 @njit(cache=True, error_model="numpy")
-def _workspace(m, n_seg):
-    """Scratch for :func:`advance`: lateral lengths ``(n_seg, 2)``, the Jacobian/LU
-    ``(m, m)`` and its validity record (valid, h, gamma)."""
-    return np.empty((n_seg, 2)), np.zeros((m, m)), np.zeros(3)
+def newton_history(z, z_prev, order, h, act_d, act_v, mech, work, iterations, fresh):
+    """Scaled update norms of up to ``iterations`` Newton iterations of one step from the
+    predictor, with the Jacobian rebuilt at every iterate (``fresh``: full Newton,
+    quadratic convergence) or frozen at the predictor (simplified Newton, linear); NaN
+    after the updates stop shrinking (rounding). For convergence-rate tests."""
+    gamma, base, x = _bdf(z, z_prev, order)
+    updates = np.full(iterations, np.nan)
+    if fresh or _refactorise(x, gamma, base, h, act_d, act_v, mech, work):
+        _newton(x, gamma, base, h, act_d, act_v, mech, 0.0, work, iterations, fresh, updates)
+    return updates
 
 
 @njit(cache=True, error_model="numpy")
-def advance(z, z_prev, act_d, act_v, dt, substeps, order, restart, p, scale, tol, lengths, J, info):
+def advance(z, z_prev, restart, act_d, act_v, integ, mech, work):
     """The mechanics over one neural step dt with activations held, in ``substeps`` BDF
     steps (in place on z, z_prev); a failed Newton solve is retried from the step's start
-    with twice the substeps (backward Euler), up to 64 times as many. Returns
-    (Newton iterations or -1 on failure, whether the next step must restart BDF2)."""
+    with twice the substeps (backward Euler), up to 64 times as many. ``restart[0]`` = 1
+    makes the first step backward Euler and is set when the next step must restart BDF2.
+    Returns False if every retry failed."""
     z_start = z.copy()
     prev_start = z_prev.copy()
-    n_sub = substeps
-    total = 0
-    while n_sub <= 64 * substeps:
-        h = dt / n_sub
+    n_sub = integ.substeps
+    while n_sub <= 64 * integ.substeps:
+        h = integ.dt / n_sub
         ok = True
         for sub in range(n_sub):
-            use = 1 if (restart and sub == 0) or n_sub != substeps else order
-            new, its, ok = implicit_step(
-                z, z_prev, use, h, act_d, act_v, p, scale, tol, lengths, J, info
+            first_order = (restart[0] == 1.0 and sub == 0) or n_sub != integ.substeps
+            new, ok = implicit_step(
+                z,
+                z_prev,
+                1 if first_order else integ.order,
+                h,
+                act_d,
+                act_v,
+                mech,
+                integ.tolerance,
+                work,
             )
-            total += its
+            work.counters[COUNT_STEPS] += 1
             if not ok:
                 break
             z_prev[:] = z
             z[:] = new
         if ok:
-            return total, n_sub != substeps
+            restart[0] = 1.0 if n_sub != integ.substeps else 0.0
+            return True
         z[:] = z_start
         z_prev[:] = prev_start
         n_sub *= 2
-    return -1, True
+        work.counters[COUNT_RETRIES] += 1
+    restart[0] = 1.0
+    return False
 
 
 @njit(cache=True, error_model="numpy")
-def run(
-    z,
-    z_prev,
-    s_db,
-    s_vb,
-    m_d,
-    m_v,
-    steps,
-    dt,
-    substeps,
-    order,
-    tol,
-    scale,
-    p,
-    segment_length,
-    shape_comp,
-    tail_comp,
-    sr_gain,
-    sr_units,
-    i_avb,
-    i_bias,
-    hysteresis,
-    nmj,
-    tau_m,
-    dorsal_factors,
-    sample_every,
-    rods_out,
-    db_out,
-    vb_out,
-    ad_out,
-    av_out,
-    first_step,
-    flags,
-):
+def _stretch_receptors(lengths, mech, circuit):
+    """Receptor signals ``(segments, 2)`` (dorsal, ventral) from the lateral lengths
+    (spec 1.5)."""
+    L0 = mech.rest_lateral
+    sigma = np.empty((L0.shape[0], 2))
+    for j in range(L0.shape[0]):
+        c = circuit.shape_comp[j]
+        sd = c * (lengths[j, 0] - L0[j]) / L0[j]
+        long = lengths[j, 0] > circuit.segment_length
+        sd *= circuit.dorsal_long if long else circuit.dorsal_short
+        sigma[j, 0] = sd
+        sigma[j, 1] = c * (lengths[j, 1] - L0[j]) / L0[j]
+    return sigma
+
+
+@njit(cache=True, error_model="numpy")
+def _b_neurons(state, sigma, circuit):
+    """All B neurons updated together from the old states (spec 1.6)."""
+    n_units = state.s_db.shape[0]
+    per_unit = sigma.shape[0] // n_units
+    new_db = np.empty(n_units)
+    new_vb = np.empty(n_units)
+    for u in range(n_units):
+        sum_d = 0.0
+        sum_v = 0.0
+        for w in range(u, min(u + circuit.sr_units, n_units)):
+            for j in range(w * per_unit, (w + 1) * per_unit):
+                sum_d += sigma[j, 0]
+                sum_v += sigma[j, 1]
+        sum_d *= circuit.tail_comp[u]
+        sum_v *= circuit.tail_comp[u]
+        current_d = circuit.i_avb + circuit.sr_gain[u] * sum_d
+        current_v = (circuit.i_bias - state.s_db[u]) + circuit.i_avb + circuit.sr_gain[u] * sum_v
+        threshold = 0.5 + 0.5 * circuit.hysteresis
+        new_db[u] = 1.0 if current_d > threshold - circuit.hysteresis * state.s_db[u] else 0.0
+        new_vb[u] = 1.0 if current_v > threshold - circuit.hysteresis * state.s_vb[u] else 0.0
+    state.s_db[:] = new_db
+    state.s_vb[:] = new_vb
+
+
+@njit(cache=True, error_model="numpy")
+def _muscles(state, circuit, dt, act_d, act_v):
+    """NMJ drive and one forward-Euler step of the first-order muscles (spec 1.7)."""
+    n_units = state.s_db.shape[0]
+    per_unit = state.m_d.shape[0] // n_units
+    for j in range(state.m_d.shape[0]):
+        u = min(j // per_unit, n_units - 1)
+        drive = circuit.nmj[j] * (state.s_db[u] - state.s_vb[u])
+        state.m_d[j] += dt / circuit.tau_m * (drive - state.m_d[j])
+        state.m_v[j] += dt / circuit.tau_m * (-drive - state.m_v[j])
+        act_d[j] = max(state.m_d[j], 0.0)
+        act_v[j] = max(state.m_v[j], 0.0)
+
+
+@njit(cache=True, error_model="numpy")
+def run(state, steps, integ, mech, circuit, work, samples, sample_every):
     """Operator-split simulation (spec 1.8): per neural step dt, (1) the mechanics over dt
     with activations held, in ``substeps`` BDF steps; (2) stretch receptors from the new
     lateral lengths; (3) all B neurons updated together from the old states; (4) one
-    forward-Euler muscle step. States are updated in place; samples every
-    ``sample_every`` neural steps go to the ``*_out`` arrays; ``flags[0]`` = 1 makes the
-    first mechanics step backward Euler (a BDF2 restart) and is carried between calls.
-    Returns the number of Newton iterations, or -(step + 1) if the mechanics failed to
-    converge at a step."""
-    L0 = p[1]
-    n_seg = L0.shape[0]
-    n_units = s_db.shape[0]
-    per_unit = n_seg // n_units
-    lengths, J, info = _workspace(z.shape[0], n_seg)
-    act_d = np.maximum(m_d, 0.0)
-    act_v = np.maximum(m_v, 0.0)
-    total_iterations = 0
+    forward-Euler muscle step. ``state`` is updated in place; every ``sample_every``
+    neural steps the rods, DB, VB and both activations go to ``samples`` (a tuple of
+    arrays with a leading sample axis). Returns the steps completed (< steps: the
+    mechanics failed at that step)."""
+    act_d = np.maximum(state.m_d, 0.0)
+    act_v = np.maximum(state.m_v, 0.0)
+    rods_out, db_out, vb_out, ad_out, av_out = samples
     sample = 0
-    restart = flags[0] == 1.0  # BDF2 needs a previous step of the same length
     for step in range(steps):
-        its, restart = advance(
-            z, z_prev, act_d, act_v, dt, substeps, order, restart, p, scale, tol, lengths, J, info
-        )
-        if its < 0:
-            return -(step + 1)
-        total_iterations += its
-        # stretch receptors (spec 1.5)
-        sigma = np.empty((n_seg, 2))
-        for j in range(n_seg):
-            c = shape_comp[j]
-            sd = c * (lengths[j, 0] - L0[j]) / L0[j]
-            sd *= dorsal_factors[0] if lengths[j, 0] > segment_length else dorsal_factors[1]
-            sigma[j, 0] = sd
-            sigma[j, 1] = c * (lengths[j, 1] - L0[j]) / L0[j]
-        # B neurons (spec 1.6): currents from the old states, then a synchronous update
-        new_db = np.empty(n_units)
-        new_vb = np.empty(n_units)
-        for u in range(n_units):
-            sum_d = 0.0
-            sum_v = 0.0
-            for w in range(u, min(u + sr_units, n_units)):
-                for j in range(w * per_unit, (w + 1) * per_unit):
-                    sum_d += sigma[j, 0]
-                    sum_v += sigma[j, 1]
-            sum_d *= tail_comp[u]
-            sum_v *= tail_comp[u]
-            current_d = i_avb + sr_gain[u] * sum_d
-            current_v = (i_bias - s_db[u]) + i_avb + sr_gain[u] * sum_v
-            new_db[u] = 1.0 if current_d > 0.5 + 0.5 * hysteresis - hysteresis * s_db[u] else 0.0
-            new_vb[u] = 1.0 if current_v > 0.5 + 0.5 * hysteresis - hysteresis * s_vb[u] else 0.0
-        s_db[:] = new_db
-        s_vb[:] = new_vb
-        # NMJ and first-order muscles (spec 1.7), forward Euler
-        for j in range(n_seg):
-            u = min(j // per_unit, n_units - 1)
-            drive = nmj[j] * (s_db[u] - s_vb[u])
-            m_d[j] += dt / tau_m * (drive - m_d[j])
-            m_v[j] += dt / tau_m * (-drive - m_v[j])
-            act_d[j] = max(m_d[j], 0.0)
-            act_v[j] = max(m_v[j], 0.0)
+        if not advance(state.z, state.z_prev, state.restart, act_d, act_v, integ, mech, work):
+            return step
+        _b_neurons(state, _stretch_receptors(work.lengths, mech, circuit), circuit)
+        _muscles(state, circuit, integ.dt, act_d, act_v)
         if (step + 1) % sample_every == 0 and sample < rods_out.shape[0]:
-            rods_out[sample] = z
-            db_out[sample] = s_db
-            vb_out[sample] = s_vb
+            rods_out[sample] = state.z
+            db_out[sample] = state.s_db
+            vb_out[sample] = state.s_vb
             ad_out[sample] = act_d
             av_out[sample] = act_v
             sample += 1
-    flags[0] = 1.0 if restart else 0.0
-    return total_iterations
+    return steps
 
 
 @njit(cache=True, error_model="numpy")
-def relax(z, steps, h, order, p, scale, tol, out):
-    """The passive body (no muscle activation) for ``steps`` implicit steps of length h,
+def relax(z, steps, integ, mech, work, out):
+    """The passive body (no muscle activation) for ``steps`` neural steps of ``integ``,
     each through :func:`advance` (so a failed step is retried in substeps); states after
     every step go to ``out`` ``(steps, 3 rods)``. Returns False on failure."""
-    n_seg = p[1].shape[0]
-    zero = np.zeros(n_seg)
-    lengths, J, info = _workspace(z.shape[0], n_seg)
+    zero = np.zeros(mech.rest_lateral.shape[0])
     z_prev = z.copy()
-    restart = True
+    restart = np.ones(1)
     for step in range(steps):
-        its, restart = advance(
-            z, z_prev, zero, zero, h, 1, order, restart, p, scale, tol, lengths, J, info
-        )
-        if its < 0:
+        if not advance(z, z_prev, restart, zero, zero, integ, mech, work):
             return False
         out[step] = z
     return True
 
 
 @njit(cache=True, error_model="numpy")
-def run_relay(
-    z,
-    z_prev,
-    m_d,
-    m_v,
-    history,
-    steps,
-    dt,
-    substeps,
-    order,
-    tol,
-    scale,
-    p,
-    head_segments,
-    frequency,
-    gain,
-    delay_steps,
-    amplitude,
-    tau_m,
-    sample_every,
-    rods_out,
-    first_step,
-    flags,
-):
+def _relay_drive(relay, history, now, dt, j):
+    """Dorsal drive of segment j at neural step ``now``: the head oscillator for the
+    first segments, the delayed bend of the segment in front for the rest."""
+    if j < relay.head_segments:
+        return 0.5 + relay.amplitude * np.sin(2.0 * np.pi * relay.frequency * now * dt)
+    if now < relay.delay_steps:
+        return 0.5
+    delayed = (now - relay.delay_steps) % history.shape[0]
+    return 0.5 + relay.amplitude * np.tanh(0.5 * relay.gain * history[delayed, j - 1])
+
+
+@njit(cache=True, error_model="numpy")
+def run_relay(state, history, steps, first_step, integ, mech, relay, work, rods_out, sample_every):
     """Niebur-Erdos-style control on the BBC body (spec section 2, a reconstruction): the
     first ``head_segments`` get the head oscillator's drive ``1/2 +- a sin(2 pi f t)``;
     every later segment j gets ``1/2 +- a tanh(gain b_{j-1}(t - delay) / 2)``, the bend
     ``b = (l_ventral - l_dorsal) / L0`` of the segment in front, ``delay_steps`` neural
     steps earlier (a ring buffer ``history`` ``(delay_steps + 1, segments)``); first-order
-    muscles of time constant tau_m. Returns Newton iterations or -(step + 1) on failure."""
-    L0 = p[1]
-    n_seg = L0.shape[0]
-    lengths, J, info = _workspace(z.shape[0], n_seg)
-    act_d = np.maximum(m_d, 0.0)
-    act_v = np.maximum(m_v, 0.0)
-    depth = history.shape[0]
-    total = 0
+    muscles of time constant tau_m. Returns the steps completed, as :func:`run`."""
+    L0 = mech.rest_lateral
+    lengths = work.lengths
+    act_d = np.maximum(state.m_d, 0.0)
+    act_v = np.maximum(state.m_v, 0.0)
     sample = 0
-    restart = flags[0] == 1.0
+    rate = integ.dt / relay.tau_m
     for step in range(steps):
-        its, restart = advance(
-            z, z_prev, act_d, act_v, dt, substeps, order, restart, p, scale, tol, lengths, J, info
-        )
-        if its < 0:
-            return -(step + 1)
-        total += its
+        if not advance(state.z, state.z_prev, state.restart, act_d, act_v, integ, mech, work):
+            return step
         now = first_step + step + 1
-        row = now % depth
-        for j in range(n_seg):
-            history[row, j] = (lengths[j, 1] - lengths[j, 0]) / L0[j]
-        delayed = (now - delay_steps) % depth
-        phase = 2.0 * np.pi * frequency * now * dt
-        for j in range(n_seg):
-            if j < head_segments:
-                drive = 0.5 + amplitude * np.sin(phase)
-            elif now >= delay_steps:
-                drive = 0.5 + amplitude * np.tanh(0.5 * gain * history[delayed, j - 1])
-            else:
-                drive = 0.5
-            m_d[j] += dt / tau_m * (drive - m_d[j])
-            m_v[j] += dt / tau_m * ((1.0 - drive) - m_v[j])
-            act_d[j] = max(m_d[j], 0.0)
-            act_v[j] = max(m_v[j], 0.0)
+        for j in range(L0.shape[0]):
+            history[now % history.shape[0], j] = (lengths[j, 1] - lengths[j, 0]) / L0[j]
+        for j in range(L0.shape[0]):
+            drive = _relay_drive(relay, history, now, integ.dt, j)
+            state.m_d[j] += rate * (drive - state.m_d[j])
+            state.m_v[j] += rate * ((1.0 - drive) - state.m_v[j])
+            act_d[j] = max(state.m_d[j], 0.0)
+            act_v[j] = max(state.m_v[j], 0.0)
         if (step + 1) % sample_every == 0 and sample < rods_out.shape[0]:
-            rods_out[sample] = z
+            rods_out[sample] = state.z
             sample += 1
-    flags[0] = 1.0 if restart else 0.0
-    return total
+    return steps

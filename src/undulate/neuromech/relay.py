@@ -15,7 +15,15 @@ import numpy as np
 from ..errors import ParameterError
 from . import kernels
 from .body import AGAR_TOTAL, WormBody
-from .simulate import _mechanics, rods_dataset
+from .simulate import (
+    _check_run,
+    _initial_state,
+    _integrator,
+    _mechanics,
+    newton_counters,
+    rods_dataset,
+    run_in_chunks,
+)
 
 
 def simulate_relay_worm(
@@ -35,6 +43,7 @@ def simulate_relay_worm(
     order: int = 2,
     tolerance: float = 1e-9,
     sample_rate: float = 25.0,
+    progress: bool = False,
 ):
     """Simulate the reconstruction in a medium of drag ratio ``K`` (whole-body tangential
     drag ``c_par_total``, N s/m). The relay delay per segment is chosen for a wave of
@@ -52,44 +61,34 @@ def simulate_relay_worm(
         raise ParameterError(
             "need K, frequency, wavelength > 0 and 1 <= head_segments < n_segments"
         )
+    _check_run(duration, dt, substeps, order, tolerance)
     delay = 1.0 / (frequency * body.n_segments * wavelength)
     delay_steps = max(1, round(delay / dt))
     steps = round(duration / dt)
     sample_every = max(1, round(1.0 / (sample_rate * dt)))
-    z = body.straight_state().ravel()
-    z_prev = z.copy()
-    m_d = np.full(body.n_segments, 0.5)
-    m_v = np.full(body.n_segments, 0.5)
-    history = np.zeros((delay_steps + 1, body.n_segments))
-    out = np.zeros((steps // sample_every, z.size))
-    scale = body.state_scale()
-    mechanics = _mechanics(body, c_par_total, K * c_par_total, True)
-    its = kernels.run_relay(
-        z,
-        z_prev,
-        m_d,
-        m_v,
-        history,
-        steps,
-        dt,
-        int(substeps),
-        int(order),
-        float(tolerance),
-        scale,
-        mechanics,
+    mech = _mechanics(body, c_par_total, K * c_par_total, True)
+    integ = _integrator(dt, substeps, order, tolerance)
+    drive = kernels.RelayDrive(
         int(head_segments),
         float(frequency),
         float(gain),
         int(delay_steps),
         float(amplitude),
         float(tau_m),
-        sample_every,
-        out,
-        0,
-        np.ones(1),
     )
-    if its < 0:
-        raise ParameterError(f"the mechanics did not converge at t = {(-its - 1) * dt:.4f} s")
+    half = np.full(body.n_segments, 0.5)
+    state = _initial_state(body.straight_state().ravel(), 1, half, half.copy())
+    history = np.zeros((delay_steps + 1, body.n_segments))
+    out = np.zeros((steps // sample_every, 3 * body.rods))
+    work = kernels.workspace(mech)
+
+    def chunk(first: int, n: int) -> int:
+        view = out[first // sample_every : (first + n) // sample_every]
+        return kernels.run_relay(
+            state, history, n, first, integ, mech, drive, work, view, sample_every
+        )
+
+    run_in_chunks(chunk, steps, integ, sample_every, progress)
     return rods_dataset(
         out,
         body,
@@ -102,6 +101,6 @@ def simulate_relay_worm(
             "relay_delay_s": delay_steps * dt,
             "head_frequency_Hz": frequency,
             "gain": gain,
-            "newton_iterations": int(its),
+            **newton_counters(work),
         },
     )

@@ -18,17 +18,63 @@ def _drag_per_end(total: float, body: WormBody, nbar_macro_bug: bool) -> float:
 
 
 def _mechanics(body: WormBody, c_par: float, c_perp: float, nbar_macro_bug: bool):
-    """The kernels' mechanics tuple for the body in a medium: radii, rest lengths L0, LD0,
-    L_min, element constants, per-end drag (c_par, c_perp) and the angular factor G of
-    the chosen convention (spec 1.4)."""
+    """The kernels' :class:`~.kernels.Mechanics` for the body in a medium of whole-body
+    drag (c_par, c_perp): per-end drag and the angular factor G of the chosen convention
+    (spec 1.4)."""
     cpa = _drag_per_end(c_par, body, nbar_macro_bug)
     cpe = _drag_per_end(c_perp, body, nbar_macro_bug)
     R = body.radii
     G = 1.0 / (cpa * 2 * np.pi * R) if body.angular == "code" else 2.0 / (cpa * R)
     L0, LD0, L_min = body.rest_lengths()
     const = body.constants()
-    k = np.array([const[n] for n in ("k_pe", "d_pe", "k_ae", "d_ae", "k_de", "d_de")])
-    return R, L0, LD0, L_min, k, cpa, cpe, G
+    return kernels.Mechanics(
+        R,
+        L0,
+        LD0,
+        L_min,
+        kernels.Springs(
+            *(float(const[n]) for n in ("k_pe", "d_pe", "k_ae", "d_ae", "k_de", "d_de"))
+        ),
+        float(cpa),
+        float(cpe),
+        G,
+        body.state_scale(),
+    )
+
+
+def _integrator(dt, substeps, order, tolerance) -> kernels.Integrator:
+    return kernels.Integrator(float(dt), int(substeps), int(order), float(tolerance))
+
+
+def _circuit_arrays(circuit: BCircuit, body: WormBody) -> kernels.BCircuitArrays:
+    arrays = circuit.arrays(body.n_segments, body.radii, body.diameter)
+    long, short = (float(f) for f in circuit.dorsal_factors)
+    return kernels.BCircuitArrays(
+        float(body.segment_length),
+        arrays["shape_comp"],
+        arrays["tail_comp"],
+        arrays["sr_gain"],
+        int(circuit.sr_units),
+        float(circuit.i_avb),
+        float(circuit.i_bias),
+        float(circuit.hysteresis),
+        arrays["nmj"],
+        float(circuit.tau_m),
+        long,
+        short,
+    )
+
+
+def newton_counters(work: kernels.Workspace) -> dict[str, int]:
+    """The solver's counters (Newton iterations, Jacobian builds, LU factorisations,
+    diverged Newton attempts, step retries, mechanics steps) as a dict."""
+    return {name: int(v) for name, v in zip(kernels.COUNTER_NAMES, work.counters, strict=True)}
+
+
+def _initial_state(z: np.ndarray, units: int, m_d, m_v, restart: float = 1.0):
+    return kernels.WormState(
+        z, z.copy(), np.ones(units), np.zeros(units), m_d, m_v, np.full(1, restart)
+    )
 
 
 def passive_motion(
@@ -43,9 +89,9 @@ def passive_motion(
         raise ParameterError(f"state must be ({body.rods}, 3), got {np.shape(state)}")
     steps = max(1, round(duration / dt))
     out = np.empty((steps, z.size))
-    scale = body.state_scale()
     mechanics = _mechanics(body, c_par, c_perp, True)
-    if not kernels.relax(z, steps, dt, int(order), mechanics, scale, float(tolerance), out):
+    integ = _integrator(dt, 1, order, tolerance)
+    if not kernels.relax(z, steps, integ, mechanics, kernels.workspace(mechanics), out):
         raise ParameterError("the passive mechanics did not converge; use a smaller dt")
     return out.reshape(steps, body.rods, 3)
 
@@ -80,6 +126,9 @@ WORK_PER_CALL = 2000
 MAX_MECHANICS_STEPS = 10**8
 #: Largest neural (splitting) step, s: the circuit's time constants are 0.1 s and up.
 MAX_DT = 0.01
+#: Smallest Newton tolerance on the scaled update: full Newton bottoms out at 1e-15 to
+#: 3e-15 in water and on agar (tests/test_worm_newton.py), so tighter never converges.
+MIN_TOLERANCE = 1e-13
 
 
 def _check_run(duration, dt, substeps, order, tolerance) -> None:
@@ -92,8 +141,11 @@ def _check_run(duration, dt, substeps, order, tolerance) -> None:
         raise ParameterError(f"dt must be in (0, {MAX_DT:g}] s, got {dt!r}")
     if int(substeps) != substeps or substeps < 1:
         raise ParameterError(f"substeps must be an integer >= 1, got {substeps!r}")
-    if not (np.isfinite(tolerance) and tolerance > 0):
-        raise ParameterError(f"tolerance must be finite and > 0, got {tolerance!r}")
+    if not (np.isfinite(tolerance) and tolerance >= MIN_TOLERANCE):
+        raise ParameterError(
+            f"tolerance must be finite and >= {MIN_TOLERANCE:g} (the scaled Newton updates "
+            f"stop shrinking near 1e-15, rounding), got {tolerance!r}"
+        )
     if duration < dt:
         raise ParameterError(f"duration {duration:g} s is shorter than one step dt = {dt:g} s")
     steps = duration / dt * substeps
@@ -133,90 +185,45 @@ def simulate_worm(
     ``x``, ``y``, ``phi`` (rod centres and angles), ``db``, ``vb`` (neuron states),
     ``activation_dorsal``, ``activation_ventral``, and attributes describing the run.
     """
-    from tqdm import tqdm
-
     body = body or WormBody()
     circuit = circuit or BCircuit()
     _check_run(duration, dt, substeps, order, tolerance)
     c_par, c_perp, label = worm_medium(medium, body.length)
-    mechanics = _mechanics(body, c_par, c_perp, nbar_macro_bug)
-    arrays = circuit.arrays(body.n_segments, body.radii, body.diameter)
+    mech = _mechanics(body, c_par, c_perp, nbar_macro_bug)
+    integ = _integrator(dt, substeps, order, tolerance)
+    arrays = _circuit_arrays(circuit, body)
     steps = round(duration / dt)
     sample_every = max(1, round(1.0 / (sample_rate * dt)))
     samples = steps // sample_every
-    z = body.straight_state().ravel()
-    z_prev = z.copy()
-    s_db = np.ones(circuit.units)
-    s_vb = np.zeros(circuit.units)
-    m_d = np.zeros(body.n_segments)
-    m_v = np.zeros(body.n_segments)
-    scale = body.state_scale()
-    out = {
-        "z": np.zeros((samples, 3 * body.rods)),
-        "db": np.zeros((samples, circuit.units)),
-        "vb": np.zeros((samples, circuit.units)),
-        "ad": np.zeros((samples, body.n_segments)),
-        "av": np.zeros((samples, body.n_segments)),
-    }
-    # return to Python (progress, Ctrl-C) after about WORK_PER_CALL mechanics steps
-    chunk = sample_every * max(1, WORK_PER_CALL // (sample_every * int(substeps)))
-    done, iterations = 0, 0
-    flags = np.ones(1)  # BDF2 restart pending
-    with tqdm(total=steps * dt, unit="sim s", disable=not progress, leave=False) as bar:
-        while done < steps:
-            n = min(chunk, steps - done)
-            first = done // sample_every
-            views = [
-                out[key][first : first + n // sample_every] for key in ("z", "db", "vb", "ad", "av")
-            ]
-            its = kernels.run(
-                z,
-                z_prev,
-                s_db,
-                s_vb,
-                m_d,
-                m_v,
-                n,
-                dt,
-                int(substeps),
-                int(order),
-                float(tolerance),
-                scale,
-                mechanics,
-                body.segment_length,
-                arrays["shape_comp"],
-                arrays["tail_comp"],
-                arrays["sr_gain"],
-                int(circuit.sr_units),
-                circuit.i_avb,
-                circuit.i_bias,
-                circuit.hysteresis,
-                arrays["nmj"],
-                circuit.tau_m,
-                np.asarray(circuit.dorsal_factors, dtype=float),
-                sample_every,
-                *views,
-                done,
-                flags,
-            )
-            if its < 0:
-                t_fail = (done - its - 1) * dt
-                raise ParameterError(
-                    f"the mechanics did not converge at t = {t_fail:.4f} s; "
-                    "try more substeps or a looser tolerance"
-                )
-            iterations += its
-            done += n
-            bar.update(n * dt)
+    state = _initial_state(
+        body.straight_state().ravel(),
+        circuit.units,
+        np.zeros(body.n_segments),
+        np.zeros(body.n_segments),
+    )
+    out = (
+        np.zeros((samples, 3 * body.rods)),
+        np.zeros((samples, circuit.units)),
+        np.zeros((samples, circuit.units)),
+        np.zeros((samples, body.n_segments)),
+        np.zeros((samples, body.n_segments)),
+    )
+    work = kernels.workspace(mech)
+
+    def chunk(first: int, n: int) -> int:
+        views = tuple(o[first // sample_every : (first + n) // sample_every] for o in out)
+        return kernels.run(state, n, integ, mech, arrays, work, views, sample_every)
+
+    run_in_chunks(chunk, steps, integ, sample_every, progress)
     return rods_dataset(
-        out["z"],
+        out[0],
         body,
         sample_every * dt,
         {
-            "db": (("time", "unit"), out["db"]),
-            "vb": (("time", "unit"), out["vb"]),
-            "activation_dorsal": (("time", "segment"), out["ad"]),
-            "activation_ventral": (("time", "segment"), out["av"]),
+            "db": (("time", "unit"), out[1]),
+            "vb": (("time", "unit"), out[2]),
+            "activation_dorsal": (("time", "segment"), out[3]),
+            "activation_ventral": (("time", "segment"), out[4]),
         },
         {
             "model": "Boyle, Berri & Cohen 2012 (BBC)",
@@ -228,12 +235,34 @@ def simulate_worm(
             "substeps": int(substeps),
             "order": int(order),
             "tolerance": tolerance,
-            "newton_iterations": int(iterations),
+            **newton_counters(work),
             "angular": body.angular,
             "sr_units": int(circuit.sr_units),
             "nbar_macro_bug": int(nbar_macro_bug),
         },
     )
+
+
+def run_in_chunks(chunk, steps: int, integ, sample_every: int, progress: bool) -> None:
+    """Call ``chunk(first_step, n)`` (a compiled run returning the steps it completed)
+    over ``steps`` neural steps in pieces of about WORK_PER_CALL mechanics steps, whole
+    sampling intervals each, so that the progress bar moves and Ctrl-C is seen; raise
+    :class:`ParameterError` naming the time where the mechanics failed."""
+    from tqdm import tqdm
+
+    size = sample_every * max(1, WORK_PER_CALL // (sample_every * integ.substeps))
+    done = 0
+    with tqdm(total=steps * integ.dt, unit="sim s", disable=not progress, leave=False) as bar:
+        while done < steps:
+            n = min(size, steps - done)
+            completed = chunk(done, n)
+            if completed < n:
+                raise ParameterError(
+                    f"the mechanics did not converge at t = {(done + completed + 1) * integ.dt:.4f}"
+                    " s; try more substeps or a looser tolerance"
+                )
+            done += n
+            bar.update(n * integ.dt)
 
 
 def rods_dataset(states: np.ndarray, body: WormBody, interval: float, variables: dict, attrs: dict):
@@ -271,5 +300,7 @@ def worm_gait(ds, transient: float = 4.0) -> dict:
     result["wavelength_centre_line"] = gait(points, t, transient)["wavelength"]
     result["medium"] = ds.attrs["medium"]
     result["K"] = float(ds.attrs["K"])
-    result["newton_iterations"] = int(ds.attrs["newton_iterations"])
+    for name in kernels.COUNTER_NAMES:
+        if name in ds.attrs:
+            result[name] = int(ds.attrs[name])
     return result

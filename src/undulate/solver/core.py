@@ -17,9 +17,9 @@ from ..bodies import CoupledElements, DragElements, segment_drag
 from ..errors import InputError, ParameterError
 from ..media import ResistiveMedium
 from . import kernels
-from .reference import generator_matrices
+from .assembly import dense_system, rigid_motion_map
 
-METHODS = ("exact", "relaxation", "numpy")
+METHODS = ("exact", "relaxation")
 #: Default cap on relaxation iterations per step: K = 0.01 needs about 900 and K = 1000
 #: about 1200 on a 32-segment sinusoid (tol 1e-10), so hitting it means a real failure.
 MAX_RELAXATION_ITERATIONS = 100_000
@@ -81,8 +81,8 @@ def solve_shapes(
     Args:
         shapes: body-frame polylines ``(frames >= 2, points >= 2, 2)`` (m).
         medium: the resistive medium (c_par, c_perp).
-        method: ``"exact"`` (compiled linear solve), ``"relaxation"`` (the iterative nudging
-            of the literature, to ``tolerance``) or ``"numpy"`` (vectorised NumPy).
+        method: ``"exact"`` (compiled linear solve) or ``"relaxation"`` (the iterative
+            nudging of the literature, to ``tolerance``).
         drag_scale: optional per-segment factor on both coefficients (e.g. a taper).
         with_forces: also return the element forces.
     """
@@ -99,13 +99,6 @@ def solve_shapes(
     # order one (no overflow for K or c up to the float range) and rescale forces after
     unit = float(max(c_par.max(), c_perp.max()))
     c_par, c_perp = c_par / unit, c_perp / unit
-    if method == "numpy":
-        from ..bodies import filament
-        from .reference import solve_elements_numpy
-
-        twists = solve_elements_numpy(filament(pts, medium, drag_scale))
-        nan = np.full(len(twists), np.nan)
-        return StepSolution(twists, nan, nan, nan)
     if method == "relaxation":
         out, its = kernels.filament_steps_relaxation(
             pts, c_par, c_perp, float(tolerance), int(max_iterations)
@@ -182,10 +175,8 @@ def solve_coupled(elements: CoupledElements, *, with_forces: bool = False) -> St
     steps, count = q.shape[:2]
     ref = q.mean(axis=1, keepdims=True)
     rel = q - ref
-    G = generator_matrices(rel).reshape(steps, 2 * count, 3)
-    RG = R @ G
-    A = np.einsum("kim,kin->kmn", G, RG)
-    b = -np.einsum("kim,ki->km", RG, d.reshape(steps, -1))
+    A, b, _ = dense_system(rel, d, R)
+    G = rigid_motion_map(rel).reshape(steps, 2 * count, 3)
     try:
         xi = np.linalg.solve(A, b[..., None])[..., 0]
     except np.linalg.LinAlgError:

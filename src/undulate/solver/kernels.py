@@ -15,6 +15,11 @@ are "force x dt" and the dissipation sum is ``sum_m v_m^T C_m v_m`` (energy x dt
 
 Each step returns xi, the relative force and torque residuals measured from the element
 forces themselves (not from A xi - b), and the dissipation sum.
+
+:func:`_accumulate` is the one definition of the local assembly: the solvers call it, and
+:func:`element_systems` exposes the same sums (with ``c = sum d^T C d``) for the
+dissipation quadratic of :mod:`undulate.dissipation`. Dense (fluid-coupled) resistances
+use :func:`undulate.solver.assembly.dense_system` instead.
 """
 
 from __future__ import annotations
@@ -25,6 +30,8 @@ from numba import njit, prange
 #: Columns of the per-step output array.
 OUT_DX, OUT_DY, OUT_DTHETA, OUT_RES_FORCE, OUT_RES_TORQUE, OUT_DISSIPATION = range(6)
 N_OUT = 6
+#: Length of a packed step system: A (upper triangle, 6), b (3) and c (1).
+SYSTEM_SIZE = 10
 
 
 @njit(cache=True, inline="always")
@@ -37,7 +44,8 @@ def _tensor(tx, ty, a, n):
 @njit(cache=True, inline="always")
 def _accumulate(sys, qx, qy, dx, dy, tx, ty, a, n):
     """Add one element's contribution to the packed system
-    sys = [A00, A01, A02, A11, A12, A22, b0, b1, b2]."""
+    sys = [A00, A01, A02, A11, A12, A22, b0, b1, b2, c] (A = sum G^T C G, b = -sum G^T C d,
+    c = sum d^T C d)."""
     c11, c12, c22 = _tensor(tx, ty, a, n)
     sys[0] += c11
     sys[1] += c12
@@ -50,6 +58,7 @@ def _accumulate(sys, qx, qy, dx, dy, tx, ty, a, n):
     sys[6] -= fx
     sys[7] -= fy
     sys[8] -= qx * fy - qy * fx
+    sys[9] += dx * fx + dy * fy
 
 
 @njit(cache=True, inline="always")
@@ -171,7 +180,7 @@ def _balance(el, xi, acc, forces, k, want_forces):
 def _solve_step(el, rx, ry, out, k, forces, want_forces):
     """Exact solve of one step from its element table (positions relative to r), then the
     measured residuals and dissipation; NaN row if the system is not positive definite."""
-    sys = np.zeros(9)
+    sys = np.zeros(SYSTEM_SIZE)
     for m in range(el.shape[0]):
         _accumulate(
             sys, el[m, 0], el[m, 1], el[m, 2], el[m, 3], el[m, 4], el[m, 5], el[m, 6], el[m, 7]
@@ -218,6 +227,23 @@ def filament_steps(points, c_par, c_perp, forces):
     return out
 
 
+@njit(cache=True, inline="always")
+def _element_table(positions, displacements, tangents, a, n, k, rx, ry):
+    """Element table of step k of generic drag elements, positions relative to (rx, ry)."""
+    elements = positions.shape[1]
+    el = np.empty((elements, 8))
+    for m in range(elements):
+        el[m, 0] = positions[k, m, 0] - rx
+        el[m, 1] = positions[k, m, 1] - ry
+        el[m, 2] = displacements[k, m, 0]
+        el[m, 3] = displacements[k, m, 1]
+        el[m, 4] = tangents[k, m, 0]
+        el[m, 5] = tangents[k, m, 1]
+        el[m, 6] = a[k, m]
+        el[m, 7] = n[k, m]
+    return el
+
+
 @njit(cache=True, parallel=True)
 def element_steps(positions, displacements, tangents, a, n, forces):
     """Exact force-free rigid displacements for generic drag elements (composites).
@@ -237,17 +263,31 @@ def element_steps(positions, displacements, tangents, a, n, forces):
         for m in range(elements):
             rx += positions[k, m, 0] / elements
             ry += positions[k, m, 1] / elements
-        el = np.empty((elements, 8))
-        for m in range(elements):
-            el[m, 0] = positions[k, m, 0] - rx
-            el[m, 1] = positions[k, m, 1] - ry
-            el[m, 2] = displacements[k, m, 0]
-            el[m, 3] = displacements[k, m, 1]
-            el[m, 4] = tangents[k, m, 0]
-            el[m, 5] = tangents[k, m, 1]
-            el[m, 6] = a[k, m]
-            el[m, 7] = n[k, m]
+        el = _element_table(positions, displacements, tangents, a, n, k, rx, ry)
         _solve_step(el, rx, ry, out, k, forces, want_forces)
+    return out
+
+
+@njit(cache=True, parallel=True)
+def element_systems(positions, displacements, tangents, a, n):
+    """The packed systems ``(steps, SYSTEM_SIZE)`` of generic drag elements about the
+    body-frame origin, assembled by :func:`_accumulate` (see its layout)."""
+    steps = positions.shape[0]
+    out = np.zeros((steps, SYSTEM_SIZE))
+    for k in prange(steps):
+        el = _element_table(positions, displacements, tangents, a, n, k, 0.0, 0.0)
+        for m in range(el.shape[0]):
+            _accumulate(
+                out[k],
+                el[m, 0],
+                el[m, 1],
+                el[m, 2],
+                el[m, 3],
+                el[m, 4],
+                el[m, 5],
+                el[m, 6],
+                el[m, 7],
+            )
     return out
 
 

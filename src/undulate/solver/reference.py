@@ -1,8 +1,11 @@
-"""A plain NumPy path through the same force/torque balance, for checks and benchmarks.
+"""An independent plain-NumPy path through the force/torque balance: a test oracle and a
+benchmark baseline only (no part of the package calls it).
 
-It assembles ``A = sum G^T C G`` and ``b = -sum G^T C d`` with array operations over all
-steps at once and calls ``numpy.linalg.solve``: the textbook vectorised implementation,
-with the large temporaries the compiled kernels avoid.
+It builds the resistance tensors ``C_m = n I + (a - n) t t^T``, assembles
+``A = sum G^T C G`` and ``b = -sum G^T C d`` with array operations over all steps at once
+and calls ``numpy.linalg.solve``: the textbook vectorised implementation, with the large
+temporaries the compiled kernels avoid, written separately from
+:mod:`undulate.solver.assembly` so that agreement between the two means something.
 """
 
 from __future__ import annotations
@@ -12,14 +15,11 @@ import numpy as np
 from ..bodies import DragElements
 
 
-def generator_matrices(q: np.ndarray) -> np.ndarray:
-    """G_m = [[1, 0, -q_y], [0, 1, q_x]] for every element, ``(steps, elements, 2, 3)``."""
-    G = np.zeros((*q.shape[:-1], 2, 3))
-    G[..., 0, 0] = 1.0
-    G[..., 1, 1] = 1.0
-    G[..., 0, 2] = -q[..., 1]
-    G[..., 1, 2] = q[..., 0]
-    return G
+def _rigid_motion_map(q: np.ndarray) -> np.ndarray:
+    """``(..., 2, 3)``: [[1, 0, -q_y], [0, 1, q_x]], written with a stack, not in place."""
+    one, zero = np.ones(q.shape[:-1]), np.zeros(q.shape[:-1])
+    rows = [np.stack([one, zero, -q[..., 1]], -1), np.stack([zero, one, q[..., 0]], -1)]
+    return np.stack(rows, -2)
 
 
 def resistance_tensors(elements: DragElements) -> np.ndarray:
@@ -32,7 +32,7 @@ def resistance_tensors(elements: DragElements) -> np.ndarray:
 
 def solve_elements_numpy(elements: DragElements) -> np.ndarray:
     """Rigid displacements ``(steps, 3)`` about the body-frame origin, by NumPy."""
-    G = generator_matrices(elements.positions)
+    G = _rigid_motion_map(elements.positions)
     C = resistance_tensors(elements)
     CG = C @ G
     A = np.einsum("smji,smjk->sik", G, CG)
