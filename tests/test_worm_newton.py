@@ -31,9 +31,9 @@ def states():
 def _step_matrix(mech, z, act, k):
     """The BDF2 step Jacobian at the predictor of step k -> k+1."""
     base, x = 2 * z[k] - 0.5 * z[k - 1], 2 * z[k] - z[k - 1]
-    J = np.zeros((z.shape[1], z.shape[1]))
-    kernels.step_jacobian(x, 1.5, base, H, act[0][k], act[1][k], mech, J)
-    return J, x, base
+    band = np.zeros((z.shape[1], kernels.WIDTH))
+    kernels.step_jacobian(x, 1.5, base, H, act[0][k], act[1][k], mech, band)
+    return kernels.from_band(band), x, base
 
 
 def _history(mech, z, act, k, fresh, iterations=12):
@@ -77,7 +77,7 @@ def test_step_matrix_needs_pivoting_and_the_pivoted_lu_solves_it(states, medium)
     assert not np.any(diagonal > np.abs(J).sum(axis=1) - diagonal)
     rhs = np.random.default_rng(1).normal(size=len(J))
     expected = scipy.linalg.lu_solve(scipy.linalg.lu_factor(J), rhs)
-    A, pivots = J.copy(), np.zeros(len(J), dtype=np.int64)
+    A, pivots = kernels.to_band(J), np.zeros(len(J), dtype=np.int64)
     assert kernels.banded_lu(A, pivots)
     assert np.any(pivots != np.arange(len(J)))
     x = rhs.copy()
@@ -97,7 +97,8 @@ def test_pivoted_lu_solves_a_banded_matrix_with_zero_diagonal():
         if offset:
             J += np.diag(rng.normal(size=n - abs(offset)), offset)
     rhs = rng.normal(size=n)
-    A, pivots = J.copy(), np.zeros(n, dtype=np.int64)
+    np.testing.assert_array_equal(kernels.from_band(kernels.to_band(J)), J)
+    A, pivots = kernels.to_band(J), np.zeros(n, dtype=np.int64)
     assert kernels.banded_lu(A, pivots)
     x = rhs.copy()
     kernels.banded_solve(A, pivots, x)

@@ -39,6 +39,7 @@ from numba import njit
 
 BAND = 5  # sub/super-diagonals of the Jacobian
 UPPER = 2 * BAND  # super-diagonals of U after partial pivoting
+WIDTH = BAND + UPPER + 1  # columns of the band storage: band[i, j - i + BAND] = A[i, j]
 
 #: Indices of ``Workspace.counters``.
 (
@@ -148,8 +149,8 @@ class WormState(NamedTuple):
 
 class Workspace(NamedTuple):
     """Scratch kept between steps and calls: lateral lengths ``(segments, 2)``, the
-    Jacobian / LU ``(m, m)``, its pivots, its validity record (valid, h, gamma) and the
-    counters."""
+    Jacobian / LU in band storage ``(m, WIDTH)``, its pivots, its validity record
+    (valid, h, gamma) and the counters."""
 
     lengths: np.ndarray
     J: np.ndarray
@@ -163,7 +164,7 @@ def workspace(mech: Mechanics) -> Workspace:
     m = mech.scale.shape[0]
     return Workspace(
         np.empty((mech.rest_lateral.shape[0], 2)),
-        np.zeros((m, m)),
+        np.zeros((m, WIDTH)),
         np.zeros(m, dtype=np.int64),
         np.zeros(3),
         np.zeros(len(COUNTER_NAMES), dtype=np.int64),
@@ -278,57 +279,81 @@ def _step_residual(z, gamma, base, h, act_d, act_v, mech, out, lengths, zdot):
 
 
 @njit(cache=True, error_model="numpy")
-def banded_lu(A, pivots):
-    """In-place LU with partial pivoting of a matrix ``(n, n)`` with BAND sub- and
-    super-diagonals (U gets UPPER = 2 BAND super-diagonals, L stays within BAND).
+def banded_lu(band, pivots):
+    """In-place LU with partial pivoting of an ``(n, n)`` matrix with BAND sub- and
+    super-diagonals, held in band storage ``band[i, j - i + BAND]`` ``(n, WIDTH)`` (zero
+    outside the band; U fills UPPER = 2 BAND super-diagonals, L stays within BAND).
 
     Row exchanges are applied to the not yet eliminated columns only, and the multipliers
     of column k stay where step k left them (LAPACK ``gbtf2`` order), so
     :func:`banded_solve` replays exchange and elimination column by column. Returns False
     on an exactly singular pivot."""
-    n = A.shape[0]
+    n = band.shape[0]
     for k in range(n):
         last = min(n, k + BAND + 1)
         p = k
         for i in range(k + 1, last):
-            if abs(A[i, k]) > abs(A[p, k]):
+            if abs(band[i, k - i + BAND]) > abs(band[p, k - p + BAND]):
                 p = i
         pivots[k] = p
-        if A[p, k] == 0.0:
+        if band[p, k - p + BAND] == 0.0:
             return False
         right = min(n, k + UPPER + 1)
         if p != k:
             for j in range(k, right):
-                A[k, j], A[p, j] = A[p, j], A[k, j]
+                a, b = j - k + BAND, j - p + BAND
+                band[k, a], band[p, b] = band[p, b], band[k, a]
+        pivot = band[k, BAND]
         for i in range(k + 1, last):
-            f = A[i, k] / A[k, k]
-            A[i, k] = f
+            f = band[i, k - i + BAND] / pivot
+            band[i, k - i + BAND] = f
             if f != 0.0:
                 for j in range(k + 1, right):
-                    A[i, j] -= f * A[k, j]
+                    band[i, j - i + BAND] -= f * band[k, j - k + BAND]
     return True
 
 
 @njit(cache=True, error_model="numpy")
-def banded_solve(A, pivots, b):
+def banded_solve(band, pivots, b):
     """Solve with the factors of :func:`banded_lu`, in place on ``b``."""
-    n = A.shape[0]
+    n = band.shape[0]
     for k in range(n):
         p = pivots[k]
         if p != k:
             b[k], b[p] = b[p], b[k]
         for i in range(k + 1, min(n, k + BAND + 1)):
-            b[i] -= A[i, k] * b[k]
+            b[i] -= band[i, k - i + BAND] * b[k]
     for i in range(n - 1, -1, -1):
         for j in range(i + 1, min(n, i + UPPER + 1)):
-            b[i] -= A[i, j] * b[j]
-        b[i] /= A[i, i]
+            b[i] -= band[i, j - i + BAND] * b[j]
+        b[i] /= band[i, BAND]
+
+
+def to_band(dense: np.ndarray) -> np.ndarray:
+    """Band storage ``(n, WIDTH)`` of a dense matrix with BAND sub- and super-diagonals."""
+    n = dense.shape[0]
+    band = np.zeros((n, WIDTH))
+    for offset in range(-BAND, BAND + 1):
+        rows = np.arange(max(0, -offset), min(n, n - offset))
+        band[rows, offset + BAND] = dense[rows, rows + offset]
+    return band
+
+
+def from_band(band: np.ndarray) -> np.ndarray:
+    """The dense ``(n, n)`` matrix of band storage (all WIDTH diagonals)."""
+    n = band.shape[0]
+    dense = np.zeros((n, n))
+    for column in range(WIDTH):
+        offset = column - BAND
+        rows = np.arange(max(0, -offset), min(n, n - offset))
+        dense[rows, rows + offset] = band[rows, column]
+    return dense
 
 
 @njit(cache=True, error_model="numpy")
 def step_jacobian(x, gamma, base, h, act_d, act_v, mech, J):
     """Exact banded Jacobian of the step residual at x by complex steps, 9 colours
-    (rods three apart never interact), into ``J`` (zeroed first)."""
+    (rods three apart never interact), into ``J`` in band storage ``(m, WIDTH)``."""
     m = x.shape[0]
     n_rods = m // 3
     scale = mech.scale
@@ -336,7 +361,7 @@ def step_jacobian(x, gamma, base, h, act_d, act_v, mech, J):
     zdot_c = np.empty(m, dtype=np.complex128)
     lengths_c = np.empty((mech.rest_lateral.shape[0], 2), dtype=np.complex128)
     base_c = base.astype(np.complex128)
-    J[:, :] = 0.0
+    J[:, :] = 0.0  # band storage (m, WIDTH), see banded_lu
     for colour in range(9):
         comp, shift = colour % 3, colour // 3
         xc = x.astype(np.complex128)
@@ -346,7 +371,7 @@ def step_jacobian(x, gamma, base, h, act_d, act_v, mech, J):
         for rod in range(shift, n_rods, 3):
             col = 3 * rod + comp
             for row in range(max(0, 3 * rod - 3), min(m, 3 * rod + 6)):
-                J[row, col] = out_c[row].imag / (1e-30 * scale[col])
+                J[row, col - row + BAND] = out_c[row].imag / (1e-30 * scale[col])
 
 
 @njit(cache=True, error_model="numpy")
