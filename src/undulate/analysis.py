@@ -29,7 +29,7 @@ def progression(displacement: np.ndarray, pose_theta: np.ndarray) -> float:
 def motion_summary(ds, wave_speed: float | None = None) -> dict:
     """The JSON summary of a simulation Dataset (see module docstring).
 
-    ``speed`` is |mean velocity| of the centroid, i.e. net displacement over duration;
+    ``speed`` is ``|mean velocity|`` of the centroid, i.e. net displacement over duration;
     ``mean_instantaneous_speed`` averages the centroid's speed over steps. Velocities are
     None when the simulation has no time axis.
     """

@@ -150,7 +150,7 @@ def sphere_mobility(centres, radii, viscosity: float, interaction: str = "oseen"
 
     Self terms ``I / (6 pi mu a_i)``. Pair terms at separation ``r = x_i - x_j``:
 
-    - ``"oseen"``: ``(I + r r^T / |r|^2) / (8 pi mu |r|)``, the leading order in a/|r|
+    - ``"oseen"``: ``(I + r r^T / |r|^2) / (8 pi mu |r|)``, the leading order in ``a/|r|``
       (Kim & Karrila, Microhydrodynamics, eq. 2.7);
     - ``"rpy"``: Rotne-Prager-Yamakawa, adding ``(a_i^2 + a_j^2)/(3|r|^2) (I - 3 r r^T/|r|^2)``
       inside the bracket; positive definite for non-overlapping spheres;

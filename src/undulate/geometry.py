@@ -232,7 +232,7 @@ def se2_exp(twist: np.ndarray) -> np.ndarray:
 
 def se2_log(displacement: np.ndarray) -> np.ndarray:
     """Logarithm of SE(2), the inverse of :func:`se2_exp`: the constant body-frame twist
-    ``(..., 3)`` that generates a rigid displacement (dx, dy, dtheta), |dtheta| < pi."""
+    ``(..., 3)`` that generates a rigid displacement (dx, dy, dtheta), ``|dtheta| < pi``."""
     g = np.asarray(displacement, dtype=float)
     a = g[..., 2]
     s, c = _se2_v(a)

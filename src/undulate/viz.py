@@ -80,6 +80,35 @@ def plot_k_fit(estimate, path=None):
     return fig if path is None else save(fig, path)
 
 
+def plot_motion(ds, ax=None, snapshots: int = 8):
+    """The lab-frame motion of a simulation from :func:`undulate.solver.simulate`: the
+    body at ``snapshots`` evenly spaced frames (shaded from light to dark in time, head
+    marked) over the centroid's path, in mm, equal aspect.
+
+    Draws on ``ax`` and returns it; with ``ax`` None, returns a new ``Figure``.
+    """
+    from .figures._common import colormap, new_figure
+
+    fig = None
+    if ax is None:
+        fig = new_figure(figsize=(6, 4))
+        ax = fig.add_subplot()
+    scale = 1e3  # mm
+    lab = ds["lab_points"].values * scale
+    frames = np.linspace(0, len(lab) - 1, max(1, int(snapshots))).round().astype(int)
+    shade = colormap("viridis")(np.linspace(0.15, 0.85, len(frames)))
+    for frame, colour in zip(frames, shade, strict=True):
+        ax.plot(*lab[frame].T, "-", color=colour, lw=1.5)
+        ax.plot(*lab[frame, 0], "o", color=colour, ms=3)
+    ax.plot(*(ds["centroid"].values * scale).T, "k:", lw=1, label="centroid")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_title(f"{ds.attrs.get('medium', '')} (K = {ds.attrs.get('K', float('nan')):.3g})")
+    ax.legend(fontsize=8)
+    return ax if fig is None else fig
+
+
 def save(fig, path, **savefig_options) -> str:
     """Write a Figure to ``path`` atomically (format by extension); returns the path."""
     from .io.output import FIGURE_FORMATS, atomic_path, output_format

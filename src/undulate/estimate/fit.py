@@ -4,7 +4,7 @@ matches the motion observed, window by window, with a bootstrap interval over wi
 At low Re the path is fixed by the shapes and K alone (c_par only sets the time scale of
 forces), so for each trial K the exact solver moves the observed body-frame shapes and the
 predicted rigid displacement over every window of the recording (in the body frame at the
-window's start) is compared with the observed one. The misfit of window w is
+window's start) is compared with the observed one. The misfit of window w is::
 
     e_w(K) = |dr_pred - dr_obs|^2 + (l_g (dtheta_pred - dtheta_obs))^2,
 

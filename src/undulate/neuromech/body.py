@@ -59,7 +59,7 @@ class WormBody:
 
     @property
     def radii(self) -> np.ndarray:
-        """Rod half-lengths R_i = (D/2) |sin(arccos((i - N/2)/(N/2 + 0.2)))| (m)."""
+        """Rod half-lengths ``R_i = (D/2) |sin(arccos((i - N/2)/(N/2 + 0.2)))|`` (m)."""
         n = self.n_segments
         i = np.arange(self.rods)
         return 0.5 * self.diameter * np.abs(np.sin(np.arccos((i - n / 2) / (n / 2 + 0.2))))

@@ -161,7 +161,7 @@ def _ekeberg_euler(theta_c, gain, tau_d, mu, tau_a, exc, inh, brainstem, dt, ste
 def ekeberg_segment(drive: float = 0.5, duration: float = 3.0, dt: float = 1e-4) -> dict:
     """One segment of Ekeberg's lamprey network (two sides x EIN, CIN, LIN, MN), forward
     Euler at ``dt`` as in the spec's check: each cell has excitatory and inhibitory input
-    states and an adaptation state,
+    states and an adaptation state::
 
         tau_D xi+' = sum_exc w u - xi+,   tau_D xi-' = sum_inh |w| u - xi-,
         tau_A theta' = u - theta,  u = max(0, 1 - exp((Theta - xi+) Gamma) - xi- - mu theta).

@@ -178,7 +178,8 @@ def simulate_worm(
         dt: the operator-splitting (neural) step, s (1 ms in the model).
         substeps: implicit mechanics steps per neural step.
         order: 1 (backward Euler) or 2 (BDF2) for the mechanics.
-        tolerance: Newton tolerance on the scaled update (|dx| / L and |dphi| in rad).
+        tolerance: Newton tolerance on the scaled update (``|dx| / L`` and ``|dphi|``
+            in rad), at least MIN_TOLERANCE.
         sample_rate: frames per second stored.
 
     Returns an ``xarray.Dataset`` with dims ``time``, ``rod``, ``segment``, ``unit``:

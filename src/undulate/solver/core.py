@@ -32,8 +32,8 @@ class StepSolution:
     Attributes:
         twists: ``(steps, 3)`` rigid displacement (dx, dy, dtheta) of the body-frame
             origin over each step, in the body frame (m, m, rad).
-        residual_force, residual_torque: ``(steps,)`` |net force| / sum |f_m| and
-            |net torque| / sum |q_m x f_m| measured from the element forces.
+        residual_force, residual_torque: ``(steps,)`` ``|net force| / sum |f_m|`` and
+            ``|net torque| / sum |q_m x f_m|`` measured from the element forces.
         dissipation: ``(steps,)`` sum_m v_m^T C_m v_m with v_m the element displacement:
             energy dissipated over the step times its duration (J s).
         forces: ``(steps, elements, 2)`` element forces times the step duration (N s),
