@@ -32,7 +32,7 @@ def test_user_guide_examples_run(tmp_path, monkeypatch):
     namespace: dict = {"__name__": "__guide__"}
     for number, block in enumerate(blocks, 1):
         code = compile(block, f"docs/guide.md block {number}", "exec")
-        exec(code, namespace)  # noqa: S102 - the guide is our own text
+        exec(code, namespace)  # the guide is our own text
     for name in ("crawl.nc", "crawl.png", "agar_and_water.png", "k_fit.png"):
         assert (tmp_path / name).stat().st_size > 0, name
 
