@@ -330,3 +330,66 @@ def undo_head_tail_swaps(xy: np.ndarray, segments) -> int:
         xy[seg] = p
         flipped += int(parity.sum())
     return flipped
+
+
+# --- SE(3) -------------------------------------------------------------------------------
+
+
+def so3_hat(w: np.ndarray) -> np.ndarray:
+    """Skew matrices ``(..., 3, 3)`` with ``hat(w) v = w x v``."""
+    w = np.asarray(w, dtype=float)
+    zero = np.zeros(w.shape[:-1])
+    x, y, z = w[..., 0], w[..., 1], w[..., 2]
+    rows = [np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1), np.stack([-y, x, zero], -1)]
+    return np.stack(rows, -2)
+
+
+def _so3_coefficients(a: np.ndarray):
+    """``sin a / a``, ``(1 - cos a) / a^2`` and ``(a - sin a) / a^3``, with their series
+    below a = 1e-3 (relative error of the truncated series below 1e-16 there)."""
+    small = a < 1e-3
+    s = np.where(small, 1.0, a)
+    a2 = a * a
+    first = np.where(small, 1 - a2 / 6 + a2 * a2 / 120, np.sin(s) / s)
+    second = np.where(small, 0.5 - a2 / 24 + a2 * a2 / 720, (1 - np.cos(s)) / s**2)
+    third = np.where(small, 1 / 6 - a2 / 120 + a2 * a2 / 5040, (s - np.sin(s)) / s**3)
+    return first, second, third
+
+
+def se3_exp(twist: np.ndarray) -> np.ndarray:
+    """Exponential map of SE(3): body-frame twists ``(..., 6)`` = (translation u,
+    rotation vector w) to homogeneous rigid displacements ``(..., 4, 4)``.
+
+    ``R = I + (sin a/a) W + ((1 - cos a)/a^2) W^2`` (Rodrigues) and translation ``V u``
+    with ``V = I + ((1 - cos a)/a^2) W + ((a - sin a)/a^3) W^2``, ``W = hat(w)``,
+    ``a = |w|`` (Murray, Li & Sastry 1994, eqs. 2.14 and 2.36). A twist with u_z = w_x =
+    w_y = 0 gives the SE(2) displacement of :func:`se2_exp`.
+    """
+    tw = np.asarray(twist, dtype=float)
+    W = so3_hat(tw[..., 3:])
+    a = np.linalg.norm(tw[..., 3:], axis=-1)
+    first, second, third = (c[..., None, None] for c in _so3_coefficients(a))
+    W2 = W @ W
+    eye = np.eye(3)
+    g = np.zeros((*tw.shape[:-1], 4, 4))
+    g[..., :3, :3] = eye + first * W + second * W2
+    g[..., :3, 3] = np.einsum("...ij,...j->...i", eye + second * W + third * W2, tw[..., :3])
+    g[..., 3, 3] = 1.0
+    return g
+
+
+@njit(cache=True)
+def _compose_homogeneous(start, steps, out):
+    out[0] = start
+    for k in range(steps.shape[0]):
+        out[k + 1] = out[k] @ steps[k]
+
+
+def compose_poses3d(start: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """Lab poses ``(steps+1, 4, 4)`` from a start pose ``(4, 4)`` and per-step body-frame
+    rigid displacements ``(steps, 4, 4)`` (see :func:`se3_exp`): ``g_{k+1} = g_k delta_k``
+    (compiled loop; the product does not commute, so there is no cumulative-sum form)."""
+    steps = np.ascontiguousarray(steps, dtype=float)
+    out = np.empty((steps.shape[0] + 1, 4, 4))
+    _compose_homogeneous(np.ascontiguousarray(start, dtype=float), steps, out)
+    return out
