@@ -118,6 +118,10 @@ class Body3D:
         steps = {self.slender.positions.shape[0], self.rigid.centres.shape[0]}
         if len(steps) != 1:
             raise InputError(f"slender and rigid elements have different steps: {steps}")
+
+    def check_joints(self) -> None:
+        """Every joint index an element names exists (checked by the solver: a body may
+        be assembled from parts before its joints are set)."""
         used = np.concatenate([self.slender.joint, self.rigid.joint])
         if used.size and (used.max() >= len(self.joints) or used.min() < -1):
             raise InputError(

@@ -74,6 +74,7 @@ def _reference_point(body: Body3D) -> np.ndarray:
 
 
 def _check_finite(body: Body3D) -> None:
+    body.check_joints()
     s, r = body.slender, body.rigid
     for name, x in (
         ("slender positions", s.positions),

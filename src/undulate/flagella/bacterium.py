@@ -1,0 +1,299 @@
+"""A bacterium pushed by a rotating helical flagellum (E. coli): the axial three-unknown
+model in closed form and the full drag-element model on the 3D core.
+
+Geometry (body frame): the cell body is centred at the origin with its axis along +x
+(the swimming direction in a run); the flagellum trails behind the rear pole
+``x = -body_length / 2`` along -x, turned by a motor about the axis ``e = -x`` through the
+pole. A positive motor rate is counter-clockwise seen from the filament's tip, as in a
+run; the body counter-rotates. Rates are reported in turns per second about +x, so in a
+run the flagellum's rate is negative and the body's positive.
+
+Axial model (Purcell 1997; Lauga & Powers 2009, sec. 5.1): with the helix's propulsion
+matrix (A, B, D), the body's axial translational and rotational drags A0, D0, the speed U
+and the magnitudes of the flagellum's and the body's rotation rates w_f, w_b solve
+
+    (A0 + A) U = B w_f,   D0 w_b = D w_f - B U,   w_f + w_b = w_m,
+
+so ``w_f = D0 w_m / (D0 + D - B^2 / (A0 + A))``, ``U = B w_f / (A0 + A)``,
+``w_b = w_m - w_f`` and the motor torque is ``D0 w_b``.
+
+The element model solves the 6x6 (kinematic motor) or 7x7 (torque motor) balance at
+``phases`` rotation phases of the flagellum and averages: a single off-axis helix makes
+the cell wobble, so the instantaneous transverse velocities are not zero.
+
+References
+----------
+Purcell, E. M. (1997). PNAS 94, 11307-11311.
+Chen, X. & Berg, H. C. (2000). Torque-speed relationship of the flagellar rotary motor of
+Escherichia coli. Biophys. J. 78, 1036-1041.
+Darnton, N. C., Turner, L., Rojevsky, S. & Berg, H. C. (2007). On torque and tumbling in
+swimming Escherichia coli. J. Bacteriol. 189, 1756-1764.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..bodies3d import Joint, rigid_body, sphere_resistance, spheroid_drag, spheroid_resistance
+from ..errors import ParameterError, require_positive
+from .helix import Helix
+
+BODY_SHAPES = ("spheroid", "sphere")
+MOTOR_MODES = ("rate", "torque", "curve")
+TWO_PI = 2 * np.pi
+
+
+@dataclass(frozen=True)
+class CellBody:
+    """The cell body: a prolate ``spheroid`` of ``length`` x ``width`` or a ``sphere`` of
+    diameter ``width`` (m). Default: E. coli, 2.5 x 0.88 um."""
+
+    shape: str = "spheroid"
+    length: float = 2.5e-6
+    width: float = 0.88e-6
+
+    def __post_init__(self):
+        if self.shape not in BODY_SHAPES:
+            raise ParameterError(f"body shape must be one of {BODY_SHAPES}, got {self.shape!r}")
+        require_positive("body length", self.length)
+        require_positive("body width", self.width)
+        if self.shape == "spheroid" and self.width > self.length:
+            raise ParameterError(
+                f"a prolate spheroid needs width <= length, got {self.width:g} > {self.length:g} m"
+            )
+
+    @property
+    def rear(self) -> float:
+        """x of the rear pole (m)."""
+        half = self.width if self.shape == "sphere" else self.length
+        return -0.5 * half
+
+    def drag(self, viscosity: float) -> dict:
+        """Axial/transverse translation (N s/m) and rotation (N s m) drags."""
+        if self.shape == "sphere":
+            R = sphere_resistance(0.5 * self.width, viscosity)
+            t, r = R[0, 0], R[3, 3]
+            return {
+                "axial_translation": t,
+                "transverse_translation": t,
+                "axial_rotation": r,
+                "transverse_rotation": r,
+            }
+        return spheroid_drag(0.5 * self.length, 0.5 * self.width, viscosity)
+
+    def resistance(self, viscosity: float) -> np.ndarray:
+        if self.shape == "sphere":
+            return sphere_resistance(0.5 * self.width, viscosity)
+        return spheroid_resistance(0.5 * self.length, 0.5 * self.width, viscosity)
+
+
+@dataclass(frozen=True)
+class TorqueSpeedCurve:
+    """A piecewise-linear motor torque-speed curve: ``plateau`` torque (N m) up to the
+    ``knee`` rate, then falling linearly to zero at ``zero_torque_rate`` (Hz). Default:
+    Chen & Berg (2000) at about 23 C, 1260 pN nm, 175 Hz, 300 Hz."""
+
+    plateau: float = 1260e-21
+    knee: float = 175.0
+    zero_torque_rate: float = 300.0
+
+    def __post_init__(self):
+        require_positive("plateau torque", self.plateau)
+        require_positive("knee rate", self.knee)
+        if not self.zero_torque_rate > self.knee:
+            raise ParameterError("the zero-torque rate must exceed the knee rate")
+
+    def torque(self, rate_hz):
+        """Motor torque (N m) at a rate (Hz, >= 0)."""
+        f = np.asarray(rate_hz, dtype=float)
+        falling = self.plateau * (self.zero_torque_rate - f) / (self.zero_torque_rate - self.knee)
+        return np.where(f <= self.knee, self.plateau, np.maximum(falling, 0.0))
+
+    def operating_point(self, load: float) -> float:
+        """Motor rate (Hz) where the load line ``torque = load * rate`` (N m per Hz) meets
+        the curve: on the falling branch ``f = tau0 f_max / (tau0 + k (f_max - f_k))``,
+        else on the plateau ``f = tau0 / k``."""
+        k = require_positive("load", load)
+        t0, fk, fmax = self.plateau, self.knee, self.zero_torque_rate
+        f = t0 * fmax / (t0 + k * (fmax - fk))
+        return float(f if f >= fk else t0 / k)
+
+
+@dataclass(frozen=True)
+class Motor:
+    """How the motor is driven: ``rate`` (Hz, relative rotation of flagellum and body),
+    ``torque`` (N m) or a torque-speed ``curve``. Default: 154 Hz (Darnton et al. 2007:
+    about 131 Hz bundle plus 23 Hz body)."""
+
+    mode: str = "rate"
+    rate: float = 154.0
+    torque: float = 0.0
+    curve: TorqueSpeedCurve = field(default_factory=TorqueSpeedCurve)
+
+    def __post_init__(self):
+        if self.mode not in MOTOR_MODES:
+            raise ParameterError(f"motor mode must be one of {MOTOR_MODES}, got {self.mode!r}")
+        for name in ("rate", "torque"):
+            if not np.isfinite(getattr(self, name)):
+                raise ParameterError(f"motor {name} must be finite")
+        if self.mode == "rate" and self.rate == 0:
+            raise ParameterError("the motor rate must be non-zero")
+        if self.mode == "torque" and self.torque == 0:
+            raise ParameterError("the motor torque must be non-zero")
+
+
+def axial_swimmer(A0: float, D0: float, A: float, B: float, D: float, motor_rate: float) -> dict:
+    """The axial model's closed-form solution (see the module docstring), rates in the
+    units of ``motor_rate``: ``speed`` (m per unit of rate x rad), ``flagellum_rate``,
+    ``body_rate`` (magnitudes) and ``motor_torque`` (``D0 w_b``)."""
+    w_f = D0 * motor_rate / (D0 + D - B * B / (A0 + A))
+    return {
+        "speed": B * w_f / (A0 + A),
+        "flagellum_rate": w_f,
+        "body_rate": motor_rate - w_f,
+        "motor_torque": D0 * (motor_rate - w_f),
+    }
+
+
+@dataclass(frozen=True)
+class Bacterium:
+    """A cell body, one flagellum (or an effective bundle) and a motor, in a fluid of
+    ``viscosity`` (Pa s); ``drag`` names the coefficient set of the filament, or
+    ``c_par`` and ``c_perp`` (Pa s) give it explicitly."""
+
+    helix: Helix = field(default_factory=Helix)
+    cell: CellBody = field(default_factory=CellBody)
+    motor: Motor = field(default_factory=Motor)
+    viscosity: float = 1e-3
+    drag: str = "lighthill"
+    c_par: float | None = None
+    c_perp: float | None = None
+
+    def __post_init__(self):
+        require_positive("viscosity", self.viscosity)
+        if (self.c_par is None) != (self.c_perp is None):
+            raise ParameterError("give both c_par and c_perp, or neither")
+        if self.c_par is not None:
+            require_positive("c_par", self.c_par)
+            require_positive("c_perp", self.c_perp)
+
+    def coefficients(self) -> tuple[float, float]:
+        if self.c_par is not None:
+            return float(self.c_par), float(self.c_perp)
+        return self.helix.coefficients(self.viscosity, self.drag)
+
+    def propulsion_matrix(self) -> dict:
+        return self.helix.propulsion_matrix(*self.coefficients())
+
+    def body_drag(self) -> dict:
+        return self.cell.drag(self.viscosity)
+
+    def joint(self, mode: str, value: float) -> Joint:
+        """The motor joint: axis -x through the rear pole, ``value`` in rad/s or N m."""
+        return Joint((-1.0, 0.0, 0.0), (self.cell.rear, 0.0, 0.0), mode, value)
+
+    def elements(self, n_elements: int = 2000, phases: int = 12, joint: Joint | None = None):
+        """The body and flagellum as 3D drag elements at ``phases`` equally spaced
+        rotation phases of the flagellum (one step each)."""
+        phase = np.arange(int(phases)) * TWO_PI / int(phases)
+        flagellum = self.helix.body(
+            *self.coefficients(), n_elements, phase, start=self.cell.rear, joint=0
+        )
+        cell = rigid_body((0.0, 0.0, 0.0), self.cell.resistance(self.viscosity), len(phase))
+        body = cell + flagellum
+        return body.with_joints([joint or self.joint("rate", TWO_PI * self.motor.rate)])
+
+
+def swim_axial(cell: Bacterium) -> dict:
+    """The axial model at the cell's motor setting: speed (m/s), flagellum, body and motor
+    rates (Hz, signed about +x), motor torque (N m) and Lighthill's efficiency."""
+    pm = cell.propulsion_matrix()
+    drag = cell.body_drag()
+    A0, D0 = drag["axial_translation"], drag["axial_rotation"]
+    unit = axial_swimmer(A0, D0, pm["A"], pm["B"], pm["D"], TWO_PI)  # per Hz of motor rate
+    load = unit["motor_torque"]  # N m per Hz
+    rate = _motor_rate(cell.motor, load)
+    return _summary(
+        "axial",
+        rate,
+        unit["speed"] * rate,
+        -unit["flagellum_rate"] * rate / TWO_PI,
+        unit["body_rate"] * rate / TWO_PI,
+        load * rate,
+        A0,
+        pm,
+        drag,
+    )
+
+
+def _motor_rate(motor: Motor, load: float) -> float:
+    """Motor rate (Hz) for a motor setting and a load line ``torque = load * rate``."""
+    if motor.mode == "rate":
+        return float(motor.rate)
+    if motor.mode == "torque":
+        return float(motor.torque / load)
+    return motor.curve.operating_point(load)
+
+
+def _summary(
+    model, motor_rate, speed, flagellum_rate, body_rate, torque, A0, pm, drag, extra=None
+) -> dict:
+    power = torque * TWO_PI * motor_rate
+    return {
+        "model": model,
+        "speed": float(speed),
+        "flagellum_rate": float(flagellum_rate),
+        "body_rate": float(body_rate),
+        "motor_rate": float(motor_rate),
+        "motor_torque": float(torque),
+        "efficiency": float(A0 * speed**2 / power) if power else None,
+        "propulsion_matrix": {k: float(pm[k]) for k in ("A", "B", "D")},
+        "efficiency_max": float(pm["efficiency_max"]),
+        "body_drag": {k: float(v) for k, v in drag.items()},
+        **(extra or {}),
+    }
+
+
+def swim_elements(cell: Bacterium, n_elements: int = 2000, phases: int = 12) -> dict:
+    """The drag-element model, averaged over ``phases`` rotation phases of the flagellum:
+    the summary of :func:`swim_axial` plus the spread of the speed over phase and the
+    wobble (mean transverse speed, m/s, and transverse angular speed, rad/s)."""
+    from ..solver.core3d import solve_body3d
+
+    if cell.motor.mode == "torque":
+        motion = solve_body3d(
+            cell.elements(n_elements, phases, cell.joint("torque", cell.motor.torque))
+        )
+    else:
+        motion = solve_body3d(cell.elements(n_elements, phases, cell.joint("rate", TWO_PI)))
+    w_m = motion.joint_rates[:, 0]  # rad/s (1 Hz for the kinematic solve)
+    omega = motion.angular_velocity
+    scale = 1.0
+    if cell.motor.mode != "torque":
+        load = float(motion.joint_torques[:, 0].mean())  # N m per Hz
+        scale = _motor_rate(cell.motor, load)
+    u = motion.velocity[:, 0] * scale
+    drag = cell.body_drag()
+    extra = {
+        "phases": int(phases),
+        "elements": int(n_elements),
+        "speed_spread_over_phase": float(np.ptp(u) / abs(u.mean())),
+        "wobble_speed": float(np.linalg.norm(motion.velocity[:, 1:], axis=1).mean() * abs(scale)),
+        "wobble_angular_speed": float(np.linalg.norm(omega[:, 1:], axis=1).mean() * abs(scale)),
+        "max_residual_force": float(motion.residual_force.max()),
+        "max_residual_torque": float(motion.residual_torque.max()),
+    }
+    return _summary(
+        "elements",
+        float(np.mean(w_m)) * scale / TWO_PI,
+        u.mean(),
+        float(np.mean(omega[:, 0] - w_m)) * scale / TWO_PI,
+        float(np.mean(omega[:, 0])) * scale / TWO_PI,
+        float(np.mean(motion.joint_torques[:, 0])) * scale,
+        drag["axial_translation"],
+        cell.propulsion_matrix(),
+        drag,
+        extra,
+    )
