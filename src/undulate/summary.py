@@ -289,3 +289,37 @@ def _lines(mapping: Mapping, units: Mapping, prefix: str, indent: int) -> list[s
             suffix = f" {unit}" if unit and unit != "1" and value is not None else ""
             lines.append(f"{pad}{key}: {_format(value)}{suffix}")
     return lines
+
+
+#: ``undulate bacterium``.
+BACTERIUM_UNITS = {
+    **COMMON_UNITS,
+    "speed": "m s-1",
+    "flagellum_rate": "Hz",  # turns per second about the swimming axis
+    "body_rate": "Hz",
+    "motor_rate": "Hz",
+    "motor_torque": "N m",
+    "efficiency": "1",
+    "efficiency_max": "1",
+    "propulsion_matrix.A": "N s m-1",
+    "propulsion_matrix.B": "N s",
+    "propulsion_matrix.D": "N s m",
+    "body_drag.axial_translation": "N s m-1",
+    "body_drag.transverse_translation": "N s m-1",
+    "body_drag.axial_rotation": "N s m",
+    "body_drag.transverse_rotation": "N s m",
+    "phases": "1",
+    "elements": "1",
+    "speed_spread_over_phase": "1",
+    "wobble_speed": "m s-1",
+    "wobble_angular_speed": "rad s-1",
+    "max_residual_force": "1",
+    "max_residual_torque": "1",
+    "helix.pitch": "m",
+    "helix.radius": "m",
+    "helix.length": "m",
+    "helix.filament_radius": "m",
+    "helix.pitch_angle": "rad",
+    "body.length": "m",
+    "body.width": "m",
+}

@@ -1,6 +1,7 @@
 """The ``undulate`` command: a thin layer that parses, calls the library and prints.
 
-One module per command (``simulate``, ``worm``, ``estimate``, ``swimmer``, ``reproduce``);
+One module per command (``simulate``, ``worm``, ``estimate``, ``swimmer``, ``bacterium``,
+``reproduce``);
 ``_common`` holds what they share. Heavy modules (NumPy, Numba, xarray, matplotlib) are
 imported inside the commands so that ``undulate --help`` answers at once.
 """
@@ -54,6 +55,7 @@ def main(ctx, debug):
       undulate estimate-k worm.wcon --json --plot fit.png   # K of the medium
       undulate worm --medium 0.01 --json                # neuromechanical worm, blend
       undulate swimmer three-link --stroke circle --amplitude 0.5 --json
+      undulate bacterium --json                         # E. coli, rotating helix, 3D
       undulate reproduce --out figures/                 # the review's figures
 
     Every command has --help. Units are SI (m, s, Pa s) unless an option says otherwise;
@@ -64,9 +66,9 @@ def main(ctx, debug):
     ctx.meta["undulate.debug"] = debug
 
 
-from . import estimate, reproduce, simulate, swimmer, worm  # noqa: E402
+from . import bacterium, estimate, reproduce, simulate, swimmer, worm  # noqa: E402
 
-for _module in (simulate, worm, estimate, swimmer, reproduce):
+for _module in (simulate, worm, estimate, swimmer, bacterium, reproduce):
     main.add_command(_module.command)
 
 __all__ = ["Fail", "main"]

@@ -198,12 +198,7 @@ class Bacterium:
         """The body and flagellum as 3D drag elements at ``phases`` equally spaced
         rotation phases of the flagellum (one step each)."""
         phase = np.arange(int(phases)) * TWO_PI / int(phases)
-        flagellum = self.helix.body(
-            *self.coefficients(), n_elements, phase, start=self.cell.rear, joint=0
-        )
-        cell = rigid_body((0.0, 0.0, 0.0), self.cell.resistance(self.viscosity), len(phase))
-        body = cell + flagellum
-        return body.with_joints([joint or self.joint("rate", TWO_PI * self.motor.rate)])
+        return _at_phases(self, n_elements, phase, joint or self.joint("rate", TWO_PI))
 
 
 def swim_axial(cell: Bacterium) -> dict:
@@ -297,3 +292,88 @@ def swim_elements(cell: Bacterium, n_elements: int = 2000, phases: int = 12) -> 
         drag,
         extra,
     )
+
+
+def swim_trajectory(
+    cell: Bacterium, n_elements: int = 500, periods: float = 2.0, steps_per_period: int = 48
+):
+    """Time-step the swimmer through ``periods`` turns of the flagellum relative to the
+    body: the configuration depends only on the flagellum's phase, so every step is
+    solved at its midpoint phase in one batch and the poses are composed on SE(3)
+    (second order). With a torque motor the step durations follow the solved rate;
+    with a torque-speed curve the motor runs at the operating point.
+
+    Returns an ``xarray.Dataset`` over ``time``: ``position`` and ``orientation``
+    (rotation matrix) of the body frame in the lab, the body-frame ``velocity`` and
+    ``angular_velocity`` of each step, ``motor_rate``, ``motor_torque`` and the lab
+    positions of the flagellum's elements, ``flagellum``."""
+    import xarray as xr
+
+    from ..solver.core3d import integrate_poses3d, solve_body3d
+
+    steps = max(4, round(periods * steps_per_period))
+    dphi = TWO_PI / steps_per_period
+    mid = (np.arange(steps) + 0.5) * dphi  # relative rotation of the flagellum, rad
+    if cell.motor.mode == "torque":
+        joint = cell.joint("torque", cell.motor.torque)
+    else:
+        joint = cell.joint("rate", TWO_PI * _motor_rate(cell.motor, _load_per_hz(cell)))
+    body = _at_phases(cell, n_elements, -mid, joint)  # joint axis -x: the helix turns by -phi
+    motion = solve_body3d(body)
+    w_m = motion.joint_rates[:, 0]
+    if np.any(w_m * np.sign(w_m[0]) <= 0):
+        raise ParameterError("the motor stalls or reverses within a turn; no steady run")
+    dt = dphi / np.abs(w_m)
+    poses = integrate_poses3d(motion.twists, dt)
+    time = np.concatenate([[0.0], np.cumsum(dt)])
+    ends = _at_phases(cell, n_elements, -np.arange(steps + 1) * dphi, joint)
+    local = ends.slender.positions
+    lab = np.einsum("kij,kmj->kmi", poses[:, :3, :3], local) + poses[:, None, :3, 3]
+    return xr.Dataset(
+        {
+            "position": (("time", "space"), poses[:, :3, 3], {"units": "m"}),
+            "orientation": (("time", "space", "body_axis"), poses[:, :3, :3], {"units": "1"}),
+            "velocity": (("step", "space"), motion.velocity, {"units": "m s-1"}),
+            "angular_velocity": (("step", "space"), motion.angular_velocity, {"units": "rad s-1"}),
+            "motor_rate": (("step",), w_m / TWO_PI, {"units": "Hz"}),
+            "motor_torque": (("step",), motion.joint_torques[:, 0], {"units": "N m"}),
+            "flagellum": (("time", "element", "space"), lab, {"units": "m"}),
+        },
+        coords={
+            "time": ("time", time, {"units": "s"}),
+            "time_mid": ("step", 0.5 * (time[1:] + time[:-1]), {"units": "s"}),
+            "space": ("space", ["x", "y", "z"]),
+        },
+        attrs={
+            "model": "bacterium, drag elements",
+            "elements": int(n_elements),
+            "viscosity": cell.viscosity,
+            "drag": cell.drag,
+            "has_time": 1,
+        },
+    )
+
+
+def _load_per_hz(cell: Bacterium) -> float:
+    """Motor torque per Hz of motor rate of the axial model (N m / Hz)."""
+    return swim_axial(
+        Bacterium(
+            cell.helix,
+            cell.cell,
+            Motor("rate", 1.0),
+            cell.viscosity,
+            cell.drag,
+            cell.c_par,
+            cell.c_perp,
+        )
+    )["motor_torque"]
+
+
+def _at_phases(cell: Bacterium, n_elements: int, helix_phase, joint: Joint):
+    """The cell's elements with the helix rotated by ``helix_phase`` (rad, per step)."""
+    phase = np.atleast_1d(helix_phase)
+    flagellum = cell.helix.body(
+        *cell.coefficients(), n_elements, phase, start=cell.cell.rear, joint=0
+    )
+    body = rigid_body((0.0, 0.0, 0.0), cell.cell.resistance(cell.viscosity), len(phase))
+    return (body + flagellum).with_joints([joint])

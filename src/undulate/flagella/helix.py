@@ -31,6 +31,8 @@ from ..errors import ParameterError, require_positive
 
 HANDEDNESS = ("left", "right")
 DRAG_SETS = ("lighthill", "gray-hancock")
+#: Most drag elements on one helix (memory: about 100 bytes each per phase).
+MAX_ELEMENTS = 10**6
 
 
 @dataclass(frozen=True)
@@ -114,8 +116,8 @@ class Helix:
     def element_axis(self, n_elements: int, start: float = 0.0) -> np.ndarray:
         """Axial midpoints of ``n_elements`` equal elements from ``start - length`` to
         ``start`` (the helix trails behind x = start)."""
-        if int(n_elements) < 8:
-            raise ParameterError(f"a helix needs at least 8 elements, got {n_elements}")
+        if not 8 <= int(n_elements) <= MAX_ELEMENTS:
+            raise ParameterError(f"a helix takes 8 to {MAX_ELEMENTS} elements, got {n_elements}")
         edges = np.linspace(start - self.length, start, int(n_elements) + 1)
         return 0.5 * (edges[1:] + edges[:-1])
 
