@@ -79,10 +79,18 @@ from ._common import POSITIVE, Fail, Number, check_outputs, emit, given, run_gua
     help="Drag elements on the 3D core, or the axial model.",
 )
 @click.option(
-    "--elements", type=COUNT, default=2000, show_default=True, help="Drag elements on the helix."
+    "--elements",
+    type=Number(low=8, high=10**6, integer=True),
+    default=2000,
+    show_default=True,
+    help="Drag elements on the helix.",
 )
 @click.option(
-    "--phases", type=COUNT, default=12, show_default=True, help="Flagellum phases averaged."
+    "--phases",
+    type=Number(low=1, high=10**4, integer=True),
+    default=12,
+    show_default=True,
+    help="Flagellum phases averaged.",
 )
 @click.option(
     "--out",
