@@ -267,3 +267,8 @@ def test_se3_exponential_is_a_rotation_and_composes_a_constant_twist():
     assert np.linalg.det(g[:3, :3]) == pytest.approx(1.0, abs=1e-15)
     poses = integrate_poses3d(np.tile(tw, (8, 1)), 0.125)
     np.testing.assert_allclose(poses[-1], g, atol=1e-14)
+
+
+def test_a_needle_thin_spheroid_is_refused():
+    with pytest.raises(ParameterError, match="aspect ratio"):
+        spheroid_drag(1e-6, 1e-14, MU)

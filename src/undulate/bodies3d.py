@@ -36,6 +36,9 @@ import numpy as np
 from .errors import InputError, ParameterError, require_positive
 
 JOINT_MODES = ("rate", "torque")
+#: Thinnest spheroid (semi-minor over semi-major axis) whose closed-form drag is evaluated:
+#: below it ln((1 + e)/(1 - e)) loses all precision as e -> 1.
+MIN_ASPECT = 1e-6
 
 
 @dataclass(frozen=True)
@@ -253,6 +256,11 @@ def spheroid_drag(semi_major: float, semi_minor: float, viscosity: float) -> dic
     mu = require_positive("viscosity", viscosity)
     if b > a:
         raise ParameterError(f"a prolate spheroid needs semi_major >= semi_minor, got {a}, {b}")
+    if b < MIN_ASPECT * a:
+        raise ParameterError(
+            f"spheroid aspect ratio {b / a:.3g} is below {MIN_ASPECT:g}: model a body that "
+            "thin as a slender filament"
+        )
     e = np.sqrt(max(0.0, 1 - (b / a) ** 2))
     f = _spheroid_factors(e)
     return {

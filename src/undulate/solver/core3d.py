@@ -3,10 +3,10 @@
 
 The solve is instantaneous and linear: given the body's configuration and its
 shape-change velocities (or displacements over a step) at each of ``steps`` instants, it
-returns the rigid velocity (or displacement) of the body frame. Inputs are shifted to a
-reference point inside the body and scaled to lengths and drag coefficients of order one
-before the compiled solve (:mod:`.kernels3d`), and the answers are scaled back: the
-conditioning of the 6x6 (or larger) system is then independent of the units.
+returns the rigid velocity (or displacement) of the body frame. The compiled kernel
+(:mod:`.kernels3d`) shifts each step to a reference point inside the body and scales it
+to lengths and drag coefficients of order one, so the conditioning of the 6x6 (or
+larger) system does not depend on the units.
 """
 
 from __future__ import annotations
@@ -54,28 +54,12 @@ class Motion3D:
         return np.concatenate([self.velocity, self.angular_velocity], axis=-1)
 
 
-@dataclass(frozen=True)
-class _Scaled:
-    """Kernel arguments in scaled units, and the scales: ``length`` (m), ``drag`` (N s/m),
-    the reference point ``centre`` ``(steps, 3)`` (m)."""
-
-    args: tuple
-    length: float
-    drag: float
-    centre: np.ndarray
-
-
-def _reference_point(body: Body3D) -> np.ndarray:
-    """The mean element centre of each step ``(steps, 3)``."""
-    points = np.concatenate([body.slender.positions, body.rigid.centres], axis=1)
-    if points.shape[1] == 0:
-        raise InputError("the body has no drag elements")
-    return points.mean(axis=1)
-
-
-def _check_finite(body: Body3D) -> None:
+def _check(body: Body3D) -> None:
+    """Joints exist, values are finite, coefficients positive, elements present."""
     body.check_joints()
     s, r = body.slender, body.rigid
+    if s.positions.shape[1] + r.centres.shape[1] == 0:
+        raise InputError("the body has no drag elements")
     for name, x in (
         ("slender positions", s.positions),
         ("slender velocities", s.velocities),
@@ -92,64 +76,45 @@ def _check_finite(body: Body3D) -> None:
         raise InputError("slender drag coefficients must be > 0")
 
 
-def _scaled(body: Body3D, external) -> _Scaled:
-    """Shift to the reference point and scale lengths and drag to order one."""
-    _check_finite(body)
-    s, r = body.slender, body.rigid
-    centre = _reference_point(body)
-    q = s.positions - centre[:, None]
-    c = r.centres - centre[:, None]
-    points = np.concatenate([q, c], axis=1)
-    length = float(np.abs(points).max()) or 1.0
-    diag = np.abs(np.diagonal(r.resistance, axis1=-2, axis2=-1)) if r.centres.shape[1] else None
-    candidates = [s.a.max(initial=0.0), s.n.max(initial=0.0)]
-    if diag is not None:
-        candidates += [diag[..., :3].max(), diag[..., 3:].max() / length**2]
-    drag = float(max(candidates))
-    scale = np.ones(6)
-    scale[:3] = length  # velocities: (v / length, w)
-    R = r.resistance / drag
-    R[..., :3, 3:] /= length
-    R[..., 3:, :3] /= length
-    R[..., 3:, 3:] /= length**2
-    joints = body.joints
-    axis = np.array([j.unit_axis for j in joints]).reshape(-1, 3)
-    point = np.array([j.point for j in joints], dtype=float).reshape(-1, 3)
-    # joint points are fixed in the body frame; the reference point may differ per step
+def _kernel_args(body: Body3D, external) -> tuple:
+    """The compiled solve's arguments (SI arrays; the kernel scales each step itself)."""
+    _check(body)
+    s, r, joints = body.slender, body.rigid, body.joints
     steps = body.steps
-    rates = np.array([[j.value if j.mode == "rate" else 0.0 for j in joints]] * steps)
-    torques = np.array([[j.value if j.mode == "torque" else 0.0 for j in joints]] * steps)
-    torques = torques.reshape(steps, -1) / (drag * length**2)
-    rates = rates.reshape(steps, -1)
+    torque_driven = [i for i, j in enumerate(joints) if j.mode == "torque"]
     column = np.full(len(joints), -1, dtype=np.int64)
-    column[[i for i, j in enumerate(joints) if j.mode == "torque"]] = 6 + np.arange(
-        sum(j.mode == "torque" for j in joints)
-    )
-    ext = np.zeros((steps, 6)) if external is None else np.array(external, dtype=float)
-    ext = np.broadcast_to(ext, (steps, 6)).copy()
-    ext[:, 3:] -= np.cross(centre, ext[:, :3])  # torque about the reference point
-    ext[:, :3] /= drag * length
-    ext[:, 3:] /= drag * length**2
-    point = (point[None] - centre[:, None]) / length  # (steps, joints, 3)
-    args = (
-        np.ascontiguousarray(q / length),
-        np.ascontiguousarray(s.velocities / length),
-        np.ascontiguousarray(s.tangents),
-        np.ascontiguousarray(s.a / drag),
-        np.ascontiguousarray(s.n / drag),
-        np.ascontiguousarray(s.joint, dtype=np.int64),
-        np.ascontiguousarray(c / length),
-        np.ascontiguousarray(r.velocities / scale),
-        np.ascontiguousarray(R),
-        np.ascontiguousarray(r.joint, dtype=np.int64),
-        np.ascontiguousarray(axis),
-        np.ascontiguousarray(point),
+    column[torque_driven] = 6 + np.arange(len(torque_driven))
+    values = np.array([j.value for j in joints], dtype=float)
+    is_rate = np.array([j.mode == "rate" for j in joints], dtype=bool)
+    rates = np.tile(np.where(is_rate, values, 0.0), (steps, 1))
+    torques = np.tile(np.where(is_rate, 0.0, values), (steps, 1))
+    ext = np.zeros(6) if external is None else np.asarray(external, dtype=float)
+    if ext.shape not in ((6,), (steps, 6)) or not np.all(np.isfinite(ext)):
+        raise InputError(
+            f"external load must be 6 finite numbers (or one row per step), got shape {ext.shape}"
+        )
+
+    def c(x, dtype=float):
+        return np.ascontiguousarray(x, dtype=dtype)
+
+    return (
+        c(s.positions),
+        c(s.velocities),
+        c(s.tangents),
+        c(s.a),
+        c(s.n),
+        c(s.joint, np.int64),
+        c(r.centres),
+        c(r.velocities),
+        c(r.resistance),
+        c(r.joint, np.int64),
+        c(np.array([j.unit_axis for j in joints]).reshape(-1, 3)),
+        c(np.array([j.point for j in joints], dtype=float).reshape(-1, 3)),
         column,
-        np.ascontiguousarray(rates),
-        np.ascontiguousarray(torques),
-        ext,
+        c(rates.reshape(steps, -1)),
+        c(torques.reshape(steps, -1)),
+        c(np.broadcast_to(ext, (steps, 6))),
     )
-    return _Scaled(args, length, drag, centre)
 
 
 def solve_body3d(body: Body3D, *, external=None, with_forces: bool = False) -> Motion3D:
@@ -161,28 +126,25 @@ def solve_body3d(body: Body3D, *, external=None, with_forces: bool = False) -> M
             (N) and torque about the body-frame origin (N m), e.g. a towing force.
         with_forces: also return the slender element forces.
     """
-    sc = _scaled(body, external)
+    args = _kernel_args(body, external)
     steps, count = body.steps, body.slender.positions.shape[1]
     forces = np.zeros((steps if with_forces else 0, count, 3))
-    out, rates, torques = kernels3d.body_steps(*sc.args, forces)
+    out, rates, torques = kernels3d.body_steps(*args, forces)
     bad = ~np.isfinite(out).all(axis=1)
     if bad.any():
         raise InputError(
             f"degenerate 3D body at step {int(np.argmax(bad))}: the drag system is singular "
             "(too few elements to resist every rigid motion)"
         )
-    L, c0 = sc.length, sc.drag
-    omega = out[:, 3:6].copy()
-    velocity = out[:, :3] * L - np.cross(omega, sc.centre)  # about the body-frame origin
     return Motion3D(
-        velocity=velocity,
-        angular_velocity=omega,
+        velocity=out[:, :3].copy(),
+        angular_velocity=out[:, 3:6].copy(),
         joint_rates=rates,
-        joint_torques=torques * c0 * L**2,
+        joint_torques=torques,
         residual_force=out[:, kernels3d.OUT_RES_FORCE].copy(),
         residual_torque=out[:, kernels3d.OUT_RES_TORQUE].copy(),
-        dissipation=out[:, kernels3d.OUT_DISSIPATION] * c0 * L**2,
-        forces=forces * c0 * L if with_forces else None,
+        dissipation=out[:, kernels3d.OUT_DISSIPATION].copy(),
+        forces=forces if with_forces else None,
     )
 
 
@@ -190,19 +152,15 @@ def resistance_matrix(body: Body3D) -> np.ndarray:
     """The grand resistance ``(steps, 6, 6)`` of the body moving rigidly (joints locked,
     shape changes ignored) about the body-frame origin: ``(F, N) = -R (U, Omega)``, with
     blocks ``[[A_UU, A_UO], [A_OU, A_OO]]`` in N s/m, N s and N s m."""
-    locked = body.with_joints([type(j)(j.axis, j.point, "rate", 0.0) for j in body.joints])
-    sc = _scaled(locked, None)
-    A, _ = kernels3d.body_systems(*sc.args)
-    L, c0 = sc.length, sc.drag
-    A = A.copy()
-    A[:, :3, :3] *= c0
-    A[:, :3, 3:] *= c0 * L
-    A[:, 3:, :3] *= c0 * L
-    A[:, 3:, 3:] *= c0 * L**2
-    # about the origin: U_ref = U_0 + Omega x r, i.e. z_ref = T z_0, T = [[I, -[r]x], [0, I]]
-    T = np.tile(np.eye(6), (body.steps, 1, 1))
-    T[:, :3, 3:] = -geometry.so3_hat(sc.centre)
-    return np.einsum("kji,kjl,klm->kim", T, A, T)
+    _check(body)
+    s, r = body.slender, body.rigid
+
+    def c(x):
+        return np.ascontiguousarray(x, dtype=float)
+
+    return kernels3d.rigid_resistance(
+        c(s.positions), c(s.tangents), c(s.a), c(s.n), c(r.centres), c(r.resistance)
+    )
 
 
 def integrate_poses3d(twists: np.ndarray, dt, start=None) -> np.ndarray:

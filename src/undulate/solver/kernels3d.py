@@ -20,8 +20,10 @@ blocks are written out: ``A_UU = C``, ``A_UO = -n [q]x + (a - n) t (q x t)^T``,
 ``A_OO = n (|q|^2 I - q q^T) + (a - n) (q x t)(q x t)^T``. The system is solved by
 Cholesky; residuals are measured from the element forces afterwards.
 
-Inputs are scaled by the caller (:mod:`undulate.solver.core3d`): lengths of order one and
-drag coefficients of order one.
+Each step is shifted to its own reference point (the mean element centre) and scaled to
+lengths and drag coefficients of order one in a step-local table before the solve (so the
+conditioning does not depend on the units), and the answers are scaled back; callers pass
+SI arrays (:mod:`undulate.solver.core3d`).
 """
 
 from __future__ import annotations
@@ -29,6 +31,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+#: Columns of a step's slender-element table: centre (scaled, about the reference point),
+#: known velocity (scaled), tangent, coefficients (scaled).
+T_Q, T_D, T_T, T_A, T_N = 0, 3, 6, 9, 10
+T_COLUMNS = 11
 #: Columns of the per-step output: rigid velocity, residuals, dissipation.
 OUT_U, OUT_OMEGA = 0, 3
 OUT_RES_FORCE, OUT_RES_TORQUE, OUT_DISSIPATION = 6, 7, 8
@@ -128,6 +134,101 @@ def _joint_velocity(axis, point, j, x, y, z):
 
 
 @njit(cache=True)
+def _step_scales(k, s_pos, s_a, s_n, r_cen, r_res):
+    """Reference point (mean element centre), length scale (largest coordinate about it)
+    and drag scale (largest coefficient, rotational ones over length^2) of step k."""
+    count = s_pos.shape[1] + r_cen.shape[1]
+    ref = np.zeros(3)
+    for m in range(s_pos.shape[1]):
+        ref += s_pos[k, m]
+    for r in range(r_cen.shape[1]):
+        ref += r_cen[k, r]
+    ref /= count
+    length = 0.0
+    for m in range(s_pos.shape[1]):
+        for i in range(3):
+            length = max(length, abs(s_pos[k, m, i] - ref[i]))
+    for r in range(r_cen.shape[1]):
+        for i in range(3):
+            length = max(length, abs(r_cen[k, r, i] - ref[i]))
+    if not length > 0:
+        length = 1.0
+    drag = 0.0
+    for m in range(s_pos.shape[1]):
+        drag = max(drag, s_a[k, m], s_n[k, m])
+    for r in range(r_cen.shape[1]):
+        for i in range(3):
+            drag = max(drag, r_res[k, r, i, i], r_res[k, r, 3 + i, 3 + i] / length**2)
+    return ref, length, drag
+
+
+@njit(cache=True)
+def _step_tables(
+    k,
+    ref,
+    L,
+    c0,
+    s_pos,
+    s_vel,
+    s_tan,
+    s_a,
+    s_n,
+    s_joint,
+    r_cen,
+    r_vel,
+    r_res,
+    r_joint,
+    axis,
+    point,
+    joint_column,
+    rates,
+):
+    """Step k in scaled units: the slender table ``(M, T_COLUMNS)`` with the rate-driven
+    joints' velocities folded into the known velocity, the rigid centres ``(B, 3)``,
+    known velocities ``(B, 6)`` and resistances ``(B, 6, 6)``, and the joint points."""
+    M, B = s_pos.shape[1], r_cen.shape[1]
+    pts = np.empty((axis.shape[0], 3))
+    for j in range(axis.shape[0]):
+        for i in range(3):
+            pts[j, i] = (point[j, i] - ref[i]) / L
+    table = np.empty((M, T_COLUMNS))
+    for m in range(M):
+        for i in range(3):
+            table[m, T_Q + i] = (s_pos[k, m, i] - ref[i]) / L
+            table[m, T_D + i] = s_vel[k, m, i] / L
+            table[m, T_T + i] = s_tan[k, m, i]
+        table[m, T_A] = s_a[k, m] / c0
+        table[m, T_N] = s_n[k, m] / c0
+        j = s_joint[m]
+        if j >= 0 and joint_column[j] < 0:
+            ux, uy, uz = _joint_velocity(axis, pts, j, table[m, 0], table[m, 1], table[m, 2])
+            table[m, T_D] += rates[k, j] * ux
+            table[m, T_D + 1] += rates[k, j] * uy
+            table[m, T_D + 2] += rates[k, j] * uz
+    cen = np.empty((B, 3))
+    vel = np.empty((B, 6))
+    res = np.empty((B, 6, 6))
+    for r in range(B):
+        for i in range(3):
+            cen[r, i] = (r_cen[k, r, i] - ref[i]) / L
+            vel[r, i] = r_vel[k, r, i] / L
+            vel[r, 3 + i] = r_vel[k, r, 3 + i]
+        for i in range(6):
+            for jj in range(6):
+                scale = c0 * (L if i >= 3 else 1.0) * (L if jj >= 3 else 1.0)
+                res[r, i, jj] = r_res[k, r, i, jj] / scale
+        j = r_joint[r]
+        if j >= 0 and joint_column[j] < 0:
+            ux, uy, uz = _joint_velocity(axis, pts, j, cen[r, 0], cen[r, 1], cen[r, 2])
+            vel[r, 0] += rates[k, j] * ux
+            vel[r, 1] += rates[k, j] * uy
+            vel[r, 2] += rates[k, j] * uz
+            for i in range(3):
+                vel[r, 3 + i] += rates[k, j] * axis[j, i]
+    return table, cen, vel, res, pts
+
+
+@njit(cache=True)
 def _rigid_map(c, joint_column, axis, point, j, size):
     """P ``(6, size)``: unknowns to a rigid element's (velocity, angular velocity)."""
     P = np.zeros((6, size))
@@ -148,75 +249,23 @@ def _rigid_map(c, joint_column, axis, point, j, size):
 
 
 @njit(cache=True)
-def _rigid_known(k, r, centres, velocities, joint, rates, joint_column, axis, point):
-    """Known (shape-change and rate-joint) velocity ``(6,)`` of rigid element r."""
-    v = velocities[k, r].copy()
-    j = joint[r]
-    if j >= 0 and joint_column[j] < 0:
-        c = centres[k, r]
-        ux, uy, uz = _joint_velocity(axis, point, j, c[0], c[1], c[2])
-        v[0] += rates[k, j] * ux
-        v[1] += rates[k, j] * uy
-        v[2] += rates[k, j] * uz
-        for i in range(3):
-            v[3 + i] += rates[k, j] * axis[j, i]
-    return v
-
-
-@njit(cache=True)
-def _slender_known(k, m, s_pos, s_vel, s_joint, rates, joint_column, axis, point):
-    """Known velocity of slender element m: shape change plus rate-driven joints."""
-    dx, dy, dz = s_vel[k, m, 0], s_vel[k, m, 1], s_vel[k, m, 2]
-    j = s_joint[m]
-    if j >= 0 and joint_column[j] < 0:
-        ux, uy, uz = _joint_velocity(axis, point, j, s_pos[k, m, 0], s_pos[k, m, 1], s_pos[k, m, 2])
-        dx += rates[k, j] * ux
-        dy += rates[k, j] * uy
-        dz += rates[k, j] * uz
-    return dx, dy, dz
-
-
-@njit(cache=True)
-def _assemble(
-    k,
-    s_pos,
-    s_vel,
-    s_tan,
-    s_a,
-    s_n,
-    s_joint,
-    r_cen,
-    r_vel,
-    r_res,
-    r_joint,
-    axis,
-    point,
-    joint_column,
-    rates,
-    torques,
-    external,
-    size,
-    A,
-    b,
-):
-    """A, b of step k (upper triangle of A)."""
+def _assemble(table, s_joint, cen, vel, res, r_joint, axis, pts, joint_column, load, A, b):
+    """A (upper triangle) and b of one step from its scaled tables; ``load`` holds the
+    scaled external force, torque about the reference point and joint torques."""
+    size = b.shape[0]
     A[:, :] = 0.0
-    b[:] = 0.0
-    for i in range(6):
-        b[i] = external[k, i]
-    for j in range(axis.shape[0]):
-        if joint_column[j] >= 0:
-            b[joint_column[j]] = torques[k, j]
-    for m in range(s_pos.shape[1]):
-        qx, qy, qz = s_pos[k, m, 0], s_pos[k, m, 1], s_pos[k, m, 2]
-        tx, ty, tz = s_tan[k, m, 0], s_tan[k, m, 1], s_tan[k, m, 2]
-        a, n = s_a[k, m], s_n[k, m]
-        dx, dy, dz = _slender_known(k, m, s_pos, s_vel, s_joint, rates, joint_column, axis, point)
+    for i in range(size):
+        b[i] = load[i]
+    for m in range(table.shape[0]):
+        qx, qy, qz = table[m, 0], table[m, 1], table[m, 2]
+        dx, dy, dz = table[m, 3], table[m, 4], table[m, 5]
+        tx, ty, tz = table[m, 6], table[m, 7], table[m, 8]
+        a, n = table[m, T_A], table[m, T_N]
         _add_slender(A, b, qx, qy, qz, tx, ty, tz, a, n, dx, dy, dz)
         j = s_joint[m]
         if j >= 0 and joint_column[j] >= 0:
             col = joint_column[j]
-            ux, uy, uz = _joint_velocity(axis, point, j, qx, qy, qz)
+            ux, uy, uz = _joint_velocity(axis, pts, j, qx, qy, qz)
             cx, cy, cz = _apply_slender(tx, ty, tz, a, n, ux, uy, uz)
             mx, my, mz = _cross(qx, qy, qz, cx, cy, cz)
             A[0, col] += cx
@@ -228,11 +277,10 @@ def _assemble(
             A[col, col] += ux * cx + uy * cy + uz * cz
             fx, fy, fz = _apply_slender(tx, ty, tz, a, n, dx, dy, dz)
             b[col] -= ux * fx + uy * fy + uz * fz
-    for r in range(r_cen.shape[1]):
-        P = _rigid_map(r_cen[k, r], joint_column, axis, point, r_joint[r], size)
-        RP = r_res[k, r] @ P
-        v = _rigid_known(k, r, r_cen, r_vel, r_joint, rates, joint_column, axis, point)
-        Rv = r_res[k, r] @ v
+    for r in range(cen.shape[0]):
+        P = _rigid_map(cen[r], joint_column, axis, pts, r_joint[r], size)
+        RP = res[r] @ P
+        Rv = res[r] @ vel[r]
         for i in range(size):
             for jj in range(i, size):
                 s = 0.0
@@ -247,69 +295,47 @@ def _assemble(
 
 @njit(cache=True)
 def _balance(
-    k,
-    z,
-    s_pos,
-    s_vel,
-    s_tan,
-    s_a,
-    s_n,
-    s_joint,
-    r_cen,
-    r_vel,
-    r_res,
-    r_joint,
-    axis,
-    point,
-    joint_column,
-    rates,
-    external,
-    out,
-    joint_torque,
-    forces,
-    want_forces,
+    z, table, s_joint, cen, vel, res, r_joint, axis, pts, joint_column, load, forces_k, want_forces
 ):
-    """Element forces of the solved motion z: residuals, dissipation, and the torque each
-    joint's sub-body receives from the fluid about its axis (the motor torque)."""
+    """Element forces of the solved motion z (scaled units): relative force and torque
+    residuals (external load included), dissipation, and the motor torque of each joint
+    (minus the fluid torque on its sub-body about the axis)."""
     acc = np.zeros(8)  # Fx, Fy, Fz, Nx, Ny, Nz, sum|f|, sum|q x f|
     dissipation = 0.0
-    for j in range(axis.shape[0]):
-        joint_torque[k, j] = 0.0
-    for m in range(s_pos.shape[1]):
-        qx, qy, qz = s_pos[k, m, 0], s_pos[k, m, 1], s_pos[k, m, 2]
-        dx, dy, dz = _slender_known(k, m, s_pos, s_vel, s_joint, rates, joint_column, axis, point)
+    joint_torque = np.zeros(axis.shape[0])
+    for m in range(table.shape[0]):
+        qx, qy, qz = table[m, 0], table[m, 1], table[m, 2]
         ox, oy, oz = _cross(z[3], z[4], z[5], qx, qy, qz)
-        vx, vy, vz = z[0] + ox + dx, z[1] + oy + dy, z[2] + oz + dz
+        vx, vy, vz = z[0] + ox + table[m, 3], z[1] + oy + table[m, 4], z[2] + oz + table[m, 5]
         j = s_joint[m]
-        if j >= 0 and joint_column[j] >= 0:
-            ux, uy, uz = _joint_velocity(axis, point, j, qx, qy, qz)
-            w = z[joint_column[j]]
-            vx, vy, vz = vx + w * ux, vy + w * uy, vz + w * uz
+        if j >= 0:
+            ux, uy, uz = _joint_velocity(axis, pts, j, qx, qy, qz)
+            if joint_column[j] >= 0:
+                w = z[joint_column[j]]
+                vx, vy, vz = vx + w * ux, vy + w * uy, vz + w * uz
         cx, cy, cz = _apply_slender(
-            s_tan[k, m, 0], s_tan[k, m, 1], s_tan[k, m, 2], s_a[k, m], s_n[k, m], vx, vy, vz
+            table[m, 6], table[m, 7], table[m, 8], table[m, T_A], table[m, T_N], vx, vy, vz
         )
-        fx, fy, fz = -cx, -cy, -cz
-        mx, my, mz = _cross(qx, qy, qz, fx, fy, fz)
-        acc[0] += fx
-        acc[1] += fy
-        acc[2] += fz
+        mx, my, mz = _cross(qx, qy, qz, -cx, -cy, -cz)
+        acc[0] -= cx
+        acc[1] -= cy
+        acc[2] -= cz
         acc[3] += mx
         acc[4] += my
         acc[5] += mz
-        acc[6] += np.sqrt(fx * fx + fy * fy + fz * fz)
+        acc[6] += np.sqrt(cx * cx + cy * cy + cz * cz)
         acc[7] += np.sqrt(mx * mx + my * my + mz * mz)
         dissipation += cx * vx + cy * vy + cz * vz
         if j >= 0:
-            ux, uy, uz = _joint_velocity(axis, point, j, qx, qy, qz)
-            joint_torque[k, j] -= ux * fx + uy * fy + uz * fz
+            joint_torque[j] += ux * cx + uy * cy + uz * cz
         if want_forces:
-            forces[k, m, 0], forces[k, m, 1], forces[k, m, 2] = fx, fy, fz
+            forces_k[m, 0], forces_k[m, 1], forces_k[m, 2] = -cx, -cy, -cz
     size = z.shape[0]
-    for r in range(r_cen.shape[1]):
-        P = _rigid_map(r_cen[k, r], joint_column, axis, point, r_joint[r], size)
-        v = P @ z + _rigid_known(k, r, r_cen, r_vel, r_joint, rates, joint_column, axis, point)
-        f = -(r_res[k, r] @ v)
-        c = r_cen[k, r]
+    for r in range(cen.shape[0]):
+        P = _rigid_map(cen[r], joint_column, axis, pts, r_joint[r], size)
+        v = P @ z + vel[r]
+        f = -(res[r] @ v)
+        c = cen[r]
         mx, my, mz = _cross(c[0], c[1], c[2], f[0], f[1], f[2])
         mx, my, mz = mx + f[3], my + f[4], mz + f[5]
         for i in range(3):
@@ -322,24 +348,44 @@ def _balance(
         dissipation -= f @ v
         j = r_joint[r]
         if j >= 0:
-            ux, uy, uz = _joint_velocity(axis, point, j, c[0], c[1], c[2])
-            joint_torque[k, j] -= ux * f[0] + uy * f[1] + uz * f[2]
-            joint_torque[k, j] -= axis[j, 0] * f[3] + axis[j, 1] * f[4] + axis[j, 2] * f[5]
-    net_f = np.sqrt(
-        (acc[0] + external[k, 0]) ** 2
-        + (acc[1] + external[k, 1]) ** 2
-        + (acc[2] + external[k, 2]) ** 2
-    )
-    net_t = np.sqrt(
-        (acc[3] + external[k, 3]) ** 2
-        + (acc[4] + external[k, 4]) ** 2
-        + (acc[5] + external[k, 5]) ** 2
-    )
-    scale_f = acc[6] + np.sqrt(external[k, 0] ** 2 + external[k, 1] ** 2 + external[k, 2] ** 2)
-    scale_t = acc[7] + np.sqrt(external[k, 3] ** 2 + external[k, 4] ** 2 + external[k, 5] ** 2)
-    out[k, OUT_RES_FORCE] = net_f / scale_f if scale_f > 0 else 0.0
-    out[k, OUT_RES_TORQUE] = net_t / scale_t if scale_t > 0 else 0.0
-    out[k, OUT_DISSIPATION] = dissipation
+            ux, uy, uz = _joint_velocity(axis, pts, j, c[0], c[1], c[2])
+            joint_torque[j] -= ux * f[0] + uy * f[1] + uz * f[2]
+            joint_torque[j] -= axis[j, 0] * f[3] + axis[j, 1] * f[4] + axis[j, 2] * f[5]
+    net_f = np.sqrt((acc[0] + load[0]) ** 2 + (acc[1] + load[1]) ** 2 + (acc[2] + load[2]) ** 2)
+    net_t = np.sqrt((acc[3] + load[3]) ** 2 + (acc[4] + load[4]) ** 2 + (acc[5] + load[5]) ** 2)
+    scale_f = acc[6] + np.sqrt(load[0] ** 2 + load[1] ** 2 + load[2] ** 2)
+    scale_t = acc[7] + np.sqrt(load[3] ** 2 + load[4] ** 2 + load[5] ** 2)
+    res_f = net_f / scale_f if scale_f > 0 else 0.0
+    res_t = net_t / scale_t if scale_t > 0 else 0.0
+    return res_f, res_t, dissipation, joint_torque
+
+
+@njit(cache=True)
+def _size(joint_column):
+    size = 6
+    for j in range(joint_column.shape[0]):
+        if joint_column[j] >= 0:
+            size += 1
+    return size
+
+
+@njit(cache=True)
+def _load(k, ref, L, c0, external, torques, joint_column, size):
+    """Scaled right-hand loads of step k: external force, its torque about the reference
+    point, and the torque-driven joints' motor torques."""
+    load = np.zeros(size)
+    F, N = external[k, :3], external[k, 3:]
+    # torque about the reference point: N_ref = N_0 - ref x F
+    nx, ny, nz = _cross(ref[0], ref[1], ref[2], F[0], F[1], F[2])
+    for i in range(3):
+        load[i] = F[i] / (c0 * L)
+    load[3] = (N[0] - nx) / (c0 * L * L)
+    load[4] = (N[1] - ny) / (c0 * L * L)
+    load[5] = (N[2] - nz) / (c0 * L * L)
+    for j in range(joint_column.shape[0]):
+        if joint_column[j] >= 0:
+            load[joint_column[j]] = torques[k, j] / (c0 * L * L)
+    return load
 
 
 @njit(cache=True, parallel=True)
@@ -362,28 +408,34 @@ def body_steps(
     external,
     forces,
 ):
-    """Force- and torque-free motion of a 3D body at every step (scaled units, positions
-    relative to the reference point).
+    """Force- and torque-free motion of a 3D body at every step (SI units, body frame).
 
-    Returns ``(out, joint_rates, joint_torques)``: ``out`` ``(steps, N_OUT)`` (rigid
-    velocity, residuals, dissipation; NaN row where the system is not positive definite),
-    the rate of every joint (given or solved) and the motor torque of every joint (given
-    or measured from the forces)."""
+    Args: slender elements (positions, velocities, tangents ``(steps, M, 3)``, a, n
+    ``(steps, M)``, joint ``(M,)``), rigid elements (centres ``(steps, B, 3)``, velocities
+    ``(steps, B, 6)``, resistances ``(steps, B, 6, 6)``, joint ``(B,)``), joints (unit
+    axes and points ``(J, 3)``, the unknown's column of each torque-driven joint or -1,
+    rates and torques ``(steps, J)``), external loads ``(steps, 6)`` (force and torque
+    about the origin), and ``forces`` ``(steps, M, 3)`` for the slender forces or an
+    array with no steps.
+
+    Returns ``(out, joint_rates, joint_torques)``: ``out`` ``(steps, N_OUT)`` (velocity of
+    the origin, angular velocity, residuals, dissipation; a NaN row where the system is
+    not positive definite), the rate of every joint (given or solved) and its motor
+    torque (given or measured)."""
     steps = s_pos.shape[0]
     n_joints = axis.shape[0]
-    size = 6
-    for j in range(n_joints):
-        if joint_column[j] >= 0:
-            size += 1
+    size = _size(joint_column)
     out = np.empty((steps, N_OUT))
     joint_rates = np.empty((steps, n_joints))
     joint_torques = np.empty((steps, n_joints))
     want_forces = forces.shape[0] == steps
     for k in prange(steps):
-        A = np.empty((size, size))
-        b = np.empty(size)
-        _assemble(
+        ref, L, c0 = _step_scales(k, s_pos, s_a, s_n, r_cen, r_res)
+        table, cen, vel, res, pts = _step_tables(
             k,
+            ref,
+            L,
+            c0,
             s_pos,
             s_vel,
             s_tan,
@@ -395,106 +447,101 @@ def body_steps(
             r_res,
             r_joint,
             axis,
-            point[k],
+            point,
             joint_column,
             rates,
-            torques,
-            external,
-            size,
-            A,
-            b,
         )
-        if not _cholesky_solve(A, b, size):
+        load = _load(k, ref, L, c0, external, torques, joint_column, size)
+        A = np.empty((size, size))
+        z = np.empty(size)
+        _assemble(table, s_joint, cen, vel, res, r_joint, axis, pts, joint_column, load, A, z)
+        if not _cholesky_solve(A, z, size):
             out[k, :] = np.nan
             joint_rates[k, :] = np.nan
             joint_torques[k, :] = np.nan
             continue
-        for i in range(6):
-            out[k, i] = b[i]
-        for j in range(n_joints):
-            joint_rates[k, j] = b[joint_column[j]] if joint_column[j] >= 0 else rates[k, j]
-        _balance(
-            k,
-            b,
-            s_pos,
-            s_vel,
-            s_tan,
-            s_a,
-            s_n,
+        forces_k = forces[k] if want_forces else np.empty((0, 3))
+        res_f, res_t, dissipation, torque = _balance(
+            z,
+            table,
             s_joint,
-            r_cen,
-            r_vel,
-            r_res,
+            cen,
+            vel,
+            res,
             r_joint,
             axis,
-            point[k],
+            pts,
             joint_column,
-            rates,
-            external,
-            out,
-            joint_torques,
-            forces,
+            load,
+            forces_k,
             want_forces,
         )
+        # back to SI, about the body-frame origin: U_0 = U_ref - Omega x ref
+        ox, oy, oz = _cross(z[3], z[4], z[5], ref[0], ref[1], ref[2])
+        out[k, 0], out[k, 1], out[k, 2] = z[0] * L - ox, z[1] * L - oy, z[2] * L - oz
+        out[k, 3], out[k, 4], out[k, 5] = z[3], z[4], z[5]
+        out[k, OUT_RES_FORCE] = res_f
+        out[k, OUT_RES_TORQUE] = res_t
+        out[k, OUT_DISSIPATION] = dissipation * c0 * L * L
+        for j in range(n_joints):
+            joint_rates[k, j] = z[joint_column[j]] if joint_column[j] >= 0 else rates[k, j]
+            joint_torques[k, j] = torque[j] * c0 * L * L
+        if want_forces:
+            for m in range(forces.shape[1]):
+                for i in range(3):
+                    forces[k, m, i] *= c0 * L
     return out, joint_rates, joint_torques
 
 
 @njit(cache=True, parallel=True)
-def body_systems(
-    s_pos,
-    s_vel,
-    s_tan,
-    s_a,
-    s_n,
-    s_joint,
-    r_cen,
-    r_vel,
-    r_res,
-    r_joint,
-    axis,
-    point,
-    joint_column,
-    rates,
-    torques,
-    external,
-):
-    """The assembled systems ``A`` ``(steps, size, size)`` (symmetric, both triangles) and
-    ``b`` ``(steps, size)`` of :func:`body_steps`, for resistance and propulsion matrices."""
+def rigid_resistance(s_pos, s_tan, s_a, s_n, r_cen, r_res):
+    """The grand resistance ``(steps, 6, 6)`` of the elements moving rigidly, about the
+    body-frame origin (SI: N s/m, N s, N s m blocks)."""
     steps = s_pos.shape[0]
-    size = 6
-    for j in range(axis.shape[0]):
-        if joint_column[j] >= 0:
-            size += 1
-    A_out = np.empty((steps, size, size))
-    b_out = np.empty((steps, size))
+    out = np.empty((steps, 6, 6))
+    no_joint_s = np.full(s_pos.shape[1], -1, dtype=np.int64)
+    no_joint_r = np.full(r_cen.shape[1], -1, dtype=np.int64)
+    axis = np.zeros((0, 3))
+    column = np.zeros(0, dtype=np.int64)
+    zero_rates = np.zeros((steps, 0))
+    s_vel = np.zeros_like(s_pos)  # rigid motion only: no shape change
+    r_vel = np.zeros((steps, r_cen.shape[1], 6))
     for k in prange(steps):
-        A = np.empty((size, size))
-        b = np.empty(size)
-        _assemble(
+        ref, L, c0 = _step_scales(k, s_pos, s_a, s_n, r_cen, r_res)
+        table, cen, vel, res, pts = _step_tables(
             k,
+            ref,
+            L,
+            c0,
             s_pos,
             s_vel,
             s_tan,
             s_a,
             s_n,
-            s_joint,
+            no_joint_s,
             r_cen,
             r_vel,
             r_res,
-            r_joint,
+            no_joint_r,
             axis,
-            point[k],
-            joint_column,
-            rates,
-            torques,
-            external,
-            size,
-            A,
-            b,
+            axis,
+            column,
+            zero_rates,
         )
-        for i in range(size):
-            for j in range(i, size):
-                A_out[k, i, j] = A[i, j]
-                A_out[k, j, i] = A[i, j]
-            b_out[k, i] = b[i]
-    return A_out, b_out
+        A = np.empty((6, 6))
+        b = np.empty(6)
+        _assemble(
+            table, no_joint_s, cen, vel, res, no_joint_r, axis, pts, column, np.zeros(6), A, b
+        )
+        # unscale, symmetrise and shift from the reference point to the origin
+        for i in range(6):
+            for j in range(i, 6):
+                value = A[i, j] * c0 * (L if i >= 3 else 1.0) * (L if j >= 3 else 1.0)
+                A[i, j] = value
+                A[j, i] = value
+        T = np.eye(6)
+        T[0, 4], T[0, 5] = ref[2], -ref[1]
+        T[1, 3], T[1, 5] = -ref[2], ref[0]
+        T[2, 3], T[2, 4] = ref[1], -ref[0]
+        out[k] = T.T @ A @ T
+    return out
