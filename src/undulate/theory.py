@@ -91,6 +91,25 @@ def infinite_wave_slip_ratio(K, mean_sin2):
     return 1.0 / (1.0 + (np.asarray(K) - 1.0) * np.asarray(mean_sin2))
 
 
+def transverse_wave_speed_ratio(K, amplitude_wavenumber, samples: int = 4096):
+    """Exact RFT swimming speed over wave speed, U / c, of an infinite filament whose
+    points move only across the axis, ``y = b sin(k x + w t)`` (Gray & Hancock's
+    kinematics, not inextensible): with the slope ``s = b k cos(.)``, zero mean axial
+    force gives
+
+        U / c = (K - 1) <s^2 / sqrt(1 + s^2)> / <K sqrt(1 + s^2) - (K - 1) / sqrt(1 + s^2)>,
+
+    the averages over one wavelength (trapezoid rule on a periodic integrand: spectrally
+    accurate). Tends to the small-slope value (K - 1) B / (1 + K B), B = (b k)^2 / 2."""
+    K = np.asarray(K, dtype=float)
+    phase = np.linspace(0.0, 2 * np.pi, int(samples), endpoint=False)
+    s2 = (np.asarray(amplitude_wavenumber, dtype=float)[..., None] * np.cos(phase)) ** 2
+    root = np.sqrt(1 + s2)
+    num = (s2 / root).mean(axis=-1)
+    inv = (1 / root).mean(axis=-1)
+    return (K - 1) * num / (K * root.mean(axis=-1) - (K - 1) * inv)
+
+
 def sine_mean_sin2(amplitude_over_wavelength):
     """<sin^2 psi> over arclength for y = A sin(2 pi x/lambda), in closed form:
 

@@ -117,16 +117,22 @@ def _kernel_args(body: Body3D, external) -> tuple:
     )
 
 
-def solve_body3d(body: Body3D, *, external=None, with_forces: bool = False) -> Motion3D:
+def solve_body3d(body: Body3D, *, external=None, free=None, with_forces: bool = False) -> Motion3D:
     """Force- and torque-free motion of a 3D body at every step.
 
     Args:
         body: slender and rigid elements and joints (:mod:`undulate.bodies3d`).
         external: optional external load on the body ``(6,)`` or ``(steps, 6)``: force
             (N) and torque about the body-frame origin (N m), e.g. a towing force.
+        free: optional 6 flags (translation x, y, z, rotation x, y, z about the
+            reference point): a 0 holds that component at zero (a constraint takes its
+            load; residuals then cover the free components only). Default: all free.
         with_forces: also return the slender element forces.
     """
-    args = _kernel_args(body, external)
+    held = np.ones(6, dtype=np.int64) if free is None else np.asarray(free, dtype=np.int64)
+    if held.shape != (6,) or not np.isin(held, (0, 1)).all():
+        raise InputError(f"free must be six 0/1 flags, got {free!r}")
+    args = (held, *_kernel_args(body, external))
     steps, count = body.steps, body.slender.positions.shape[1]
     forces = np.zeros((steps if with_forces else 0, count, 3))
     out, rates, torques = kernels3d.body_steps(*args, forces)

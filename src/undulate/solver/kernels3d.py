@@ -295,7 +295,20 @@ def _assemble(table, s_joint, cen, vel, res, r_joint, axis, pts, joint_column, l
 
 @njit(cache=True)
 def _balance(
-    z, table, s_joint, cen, vel, res, r_joint, axis, pts, joint_column, load, forces_k, want_forces
+    free,
+    z,
+    table,
+    s_joint,
+    cen,
+    vel,
+    res,
+    r_joint,
+    axis,
+    pts,
+    joint_column,
+    load,
+    forces_k,
+    want_forces,
 ):
     """Element forces of the solved motion z (scaled units): relative force and torque
     residuals (external load included), dissipation, and the motor torque of each joint
@@ -351,13 +364,32 @@ def _balance(
             ux, uy, uz = _joint_velocity(axis, pts, j, c[0], c[1], c[2])
             joint_torque[j] -= ux * f[0] + uy * f[1] + uz * f[2]
             joint_torque[j] -= axis[j, 0] * f[3] + axis[j, 1] * f[4] + axis[j, 2] * f[5]
-    net_f = np.sqrt((acc[0] + load[0]) ** 2 + (acc[1] + load[1]) ** 2 + (acc[2] + load[2]) ** 2)
-    net_t = np.sqrt((acc[3] + load[3]) ** 2 + (acc[4] + load[4]) ** 2 + (acc[5] + load[5]) ** 2)
+    net = np.zeros(6)  # held components carry the constraint's reaction: not residuals
+    for i in range(6):
+        if free[i]:
+            net[i] = acc[i] + load[i]
+    net_f = np.sqrt(net[0] ** 2 + net[1] ** 2 + net[2] ** 2)
+    net_t = np.sqrt(net[3] ** 2 + net[4] ** 2 + net[5] ** 2)
     scale_f = acc[6] + np.sqrt(load[0] ** 2 + load[1] ** 2 + load[2] ** 2)
     scale_t = acc[7] + np.sqrt(load[3] ** 2 + load[4] ** 2 + load[5] ** 2)
     res_f = net_f / scale_f if scale_f > 0 else 0.0
     res_t = net_t / scale_t if scale_t > 0 else 0.0
     return res_f, res_t, dissipation, joint_torque
+
+
+@njit(cache=True)
+def _hold(A, b, free):
+    """Hold the rigid components with ``free[i] == 0`` at zero: their rows and columns of
+    the upper triangle become those of the identity (the constraint takes the load)."""
+    for i in range(6):
+        if not free[i]:
+            for j in range(A.shape[0]):
+                if j > i:
+                    A[i, j] = 0.0
+                elif j < i:
+                    A[j, i] = 0.0
+            A[i, i] = 1.0
+            b[i] = 0.0
 
 
 @njit(cache=True)
@@ -390,6 +422,7 @@ def _load(k, ref, L, c0, external, torques, joint_column, size):
 
 @njit(cache=True, parallel=True)
 def body_steps(
+    free,
     s_pos,
     s_vel,
     s_tan,
@@ -410,7 +443,8 @@ def body_steps(
 ):
     """Force- and torque-free motion of a 3D body at every step (SI units, body frame).
 
-    Args: slender elements (positions, velocities, tangents ``(steps, M, 3)``, a, n
+    Args: ``free`` ``(6,)`` (0 holds that rigid component of the body frame at zero),
+    slender elements (positions, velocities, tangents ``(steps, M, 3)``, a, n
     ``(steps, M)``, joint ``(M,)``), rigid elements (centres ``(steps, B, 3)``, velocities
     ``(steps, B, 6)``, resistances ``(steps, B, 6, 6)``, joint ``(B,)``), joints (unit
     axes and points ``(J, 3)``, the unknown's column of each torque-driven joint or -1,
@@ -455,6 +489,7 @@ def body_steps(
         A = np.empty((size, size))
         z = np.empty(size)
         _assemble(table, s_joint, cen, vel, res, r_joint, axis, pts, joint_column, load, A, z)
+        _hold(A, z, free)
         if not _cholesky_solve(A, z, size):
             out[k, :] = np.nan
             joint_rates[k, :] = np.nan
@@ -462,6 +497,7 @@ def body_steps(
             continue
         forces_k = forces[k] if want_forces else np.empty((0, 3))
         res_f, res_t, dissipation, torque = _balance(
+            free,
             z,
             table,
             s_joint,
