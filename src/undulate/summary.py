@@ -323,3 +323,18 @@ BACTERIUM_UNITS = {
     "body.length": "m",
     "body.width": "m",
 }
+
+#: ``undulate sperm``.
+SPERM_UNITS = {
+    **COMMON_UNITS,
+    "speed": "m s-1",
+    "wave_speed": "m s-1",
+    "speed_over_wave_speed": "1",
+    "rotation_per_cycle": "rad",
+    "lateral_amplitude_of_head": "m",
+    "gray_hancock_prediction": "m s-1",
+    "infinite_wave_prediction": "m s-1",
+    "elements": "1",
+    "max_residual_force": "1",
+    "max_residual_torque": "1",
+}

@@ -1,7 +1,7 @@
 """The ``undulate`` command: a thin layer that parses, calls the library and prints.
 
 One module per command (``simulate``, ``worm``, ``estimate``, ``swimmer``, ``bacterium``,
-``reproduce``);
+``sperm``, ``reproduce``);
 ``_common`` holds what they share. Heavy modules (NumPy, Numba, xarray, matplotlib) are
 imported inside the commands so that ``undulate --help`` answers at once.
 """
@@ -56,6 +56,7 @@ def main(ctx, debug):
       undulate worm --medium 0.01 --json                # neuromechanical worm, blend
       undulate swimmer three-link --stroke circle --amplitude 0.5 --json
       undulate bacterium --json                         # E. coli, rotating helix, 3D
+      undulate sperm --json                             # sea-urchin sperm, beating tail
       undulate reproduce --out figures/                 # the review's figures
 
     Every command has --help. Units are SI (m, s, Pa s) unless an option says otherwise;
@@ -66,9 +67,9 @@ def main(ctx, debug):
     ctx.meta["undulate.debug"] = debug
 
 
-from . import bacterium, estimate, reproduce, simulate, swimmer, worm  # noqa: E402
+from . import bacterium, estimate, reproduce, simulate, sperm, swimmer, worm  # noqa: E402
 
-for _module in (simulate, worm, estimate, swimmer, bacterium, reproduce):
+for _module in (simulate, worm, estimate, swimmer, bacterium, sperm, reproduce):
     main.add_command(_module.command)
 
 __all__ = ["Fail", "main"]

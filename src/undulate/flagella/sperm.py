@@ -241,6 +241,13 @@ def _mean_sin2_inextensible(beat: Beat) -> float:
     return float(np.mean(np.sin(beat.tangent_amplitude * np.sin(u)) ** 2))
 
 
+def _rotation_angle(R: np.ndarray) -> float:
+    """Rotation angle of a rotation matrix, accurate near zero:
+    ``atan2(|vee(R - R^T)| / 2, (trace R - 1) / 2)``."""
+    skew = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    return float(np.arctan2(0.5 * np.linalg.norm(skew), 0.5 * (np.trace(R) - 1)))
+
+
 def swim_sperm(
     sperm: Sperm,
     n_elements: int = 400,
@@ -269,7 +276,7 @@ def swim_sperm(
     net = poses[-1, :3, 3] - poses[0, :3, 3]
     duration = int(cycles) * period
     per_cycle = poses[frames, :3, :3]
-    angle = float(np.arccos(np.clip((np.trace(per_cycle) - 1) / 2, -1.0, 1.0)))
+    angle = _rotation_angle(per_cycle)
     head = poses[:, :3, :3] @ np.array([sperm.head_radius, 0.0, 0.0]) + poses[:, :3, 3]
     direction = net / np.linalg.norm(net) if np.linalg.norm(net) > 0 else np.array([1, 0, 0.0])
     lateral = head - np.outer(head @ direction, direction)
