@@ -66,3 +66,24 @@ def test_gait_figure(tmp_path):
     f = summary["frequency"]
     assert f["0"] > f["0.03"] > f["1"]
     assert summary["all_head_to_tail"]
+
+
+def test_bacterium_figure(tmp_path):
+    summary = load("bacterium").make(tmp_path, elements=400, phases=4)
+    assert summary["max_elements_vs_axial"] < 0.01
+    assert 20e-6 < summary["speed_at_154_Hz"] < 35e-6  # Darnton et al. 2007 range
+    assert 175 < summary["operating_point_Hz"] < 300  # on the falling branch
+    assert (tmp_path / "bacterium.csv").is_file()
+
+
+def test_tilted_rod_figure(tmp_path):
+    summary = load("tilted-rod").make(tmp_path, points=4)
+    assert summary["axial_force_at_K_1"] == 0.0
+    assert summary["max_relative_error_axial"] < 1e-10
+    assert summary["max_relative_error_azimuthal"] < 1e-10
+
+
+def test_sperm_figure(tmp_path):
+    summary = load("sperm").make(tmp_path, elements=120, frames_per_cycle=40)
+    assert summary["held_vs_infinite_wave_max_error"] < 1e-3
+    assert summary["speeds_decrease_with_head_size"]
