@@ -300,3 +300,12 @@ def test_any_option_value_is_accepted_or_refused_in_one_line(option, value):
     else:
         assert result.exit_code == 2, result.output
         assert len([x for x in result.output.splitlines() if x.strip()]) == 1, result.output
+
+
+def test_cli_animates_in_3d(tmp_path):
+    path = tmp_path / "cell.gif"
+    result = _cli("--elements", 100, "--phases", 2, "--animate", path)
+    assert result.exit_code == 0, result.output
+    from PIL import Image
+
+    assert Image.open(path).n_frames > 10

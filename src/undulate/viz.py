@@ -124,7 +124,6 @@ def animate_worm(ds, path, fps: float = 25.0, every: int = 1) -> str:
     (needs ffmpeg on the PATH)."""
     from matplotlib import animation
 
-    from .errors import ParameterError
     from .figures._common import subplots
     from .io.output import ANIMATION_FORMATS, output_format
 
@@ -150,14 +149,66 @@ def animate_worm(ds, path, fps: float = 25.0, every: int = 1) -> str:
         return line, head, title
 
     anim = animation.FuncAnimation(fig, draw, frames=len(times), blit=False)
+    return _write_animation(anim, path, fps)
+
+
+def _write_animation(anim, path: Path, fps: float) -> str:
+    """Write a matplotlib animation as GIF (Pillow) or MP4 (ffmpeg), atomically."""
+    from matplotlib import animation
+
+    from .errors import ParameterError
+    from .io.output import atomic_path
+
     if path.suffix.lower() == ".gif":
         writer = animation.PillowWriter(fps=fps)
     else:
         if not animation.writers.is_available("ffmpeg"):
             raise ParameterError("MP4 needs ffmpeg on the PATH; write a .gif instead")
         writer = animation.FFMpegWriter(fps=fps)
-    from .io.output import atomic_path
-
     with atomic_path(path) as temp:
         anim.save(temp, writer=writer)
     return str(path)
+
+
+def animate_swimmer3d(ds, path, body_length: float, fps: float = 20.0, every: int = 1) -> str:
+    """3D animation of a flagellated swimmer from :func:`undulate.flagella.bacterium.
+    swim_trajectory` or :func:`undulate.flagella.sperm.swim_sperm`: the flagellum (or tail)
+    and the body axis (a segment of ``body_length`` m ahead of the body-frame origin) in
+    the lab, in um, with the path of the body so far. GIF or MP4."""
+    from matplotlib import animation
+
+    from .figures._common import new_figure
+    from .io.output import ANIMATION_FORMATS, output_format
+
+    path = Path(path)
+    output_format(path, ANIMATION_FORMATS, "animation")
+    filament = "flagellum" if "flagellum" in ds else "tail"
+    points = ds[filament].values[::every] * 1e6
+    origin = ds["position"].values[::every] * 1e6
+    axis = ds["orientation"].values[::every, :, 0]
+    front = origin + 0.5 * body_length * 1e6 * axis
+    back = origin - 0.5 * body_length * 1e6 * axis
+    times = ds["time"].values[::every]
+    fig = new_figure(figsize=(6, 4.5))
+    ax = fig.add_subplot(projection="3d")
+    everything = np.concatenate([points.reshape(-1, 3), front, back])
+    centre, half = everything.mean(axis=0), 0.55 * np.ptp(everything, axis=0).max()
+    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre, strict=True):
+        setter(c - half, c + half)
+    ax.set_xlabel("x (µm)")
+    ax.set_ylabel("y (µm)")
+    ax.set_zlabel("z (µm)")
+    (line,) = ax.plot([], [], [], "b-", lw=1.2)
+    (body,) = ax.plot([], [], [], "k-", lw=6, solid_capstyle="round")
+    (trail,) = ax.plot([], [], [], "k:", lw=0.8)
+    title = ax.set_title("")
+
+    def draw(k):
+        line.set_data_3d(*points[k].T)
+        body.set_data_3d(*np.stack([back[k], front[k]]).T)
+        trail.set_data_3d(*origin[: k + 1].T)
+        title.set_text(f"t = {times[k] * 1e3:.1f} ms")
+        return line, body, trail, title
+
+    anim = animation.FuncAnimation(fig, draw, frames=len(times), blit=False)
+    return _write_animation(anim, path, fps)

@@ -97,6 +97,11 @@ from ._common import POSITIVE, Fail, Number, check_outputs, emit, given, run_gua
     type=click.Path(dir_okay=True),
     help="Write a run over two motor turns (poses, flagellum) as .nc or .zarr.",
 )
+@click.option(
+    "--animate",
+    type=click.Path(dir_okay=False),
+    help="Write a 3D animation of two motor turns (.gif, or .mp4 with ffmpeg).",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON (SI units).")
 @click.pass_context
 def command(ctx, **o):
@@ -169,9 +174,10 @@ def _cell(ctx, o):
 def _run(ctx, o):
     from ..flagella.bacterium import swim_axial, swim_elements, swim_trajectory
     from ..io import DATASET_FORMATS
+    from ..io.output import ANIMATION_FORMATS
     from ..summary import BACTERIUM_UNITS
 
-    check_outputs(out=(o["out"], DATASET_FORMATS))
+    check_outputs(out=(o["out"], DATASET_FORMATS), animate=(o["animate"], ANIMATION_FORMATS))
     if o["model"] == "axial" and (given(ctx, "elements") or given(ctx, "phases")):
         raise Fail("--elements and --phases apply to --model elements")
     cell = _cell(ctx, o)
@@ -196,8 +202,14 @@ def _run(ctx, o):
     summary["c_par"], summary["c_perp"] = cell.coefficients()
     summary["K"] = summary["c_perp"] / summary["c_par"]
     summary["viscosity"] = cell.viscosity
+    if o["out"] or o["animate"]:
+        run = swim_trajectory(cell, min(o["elements"], 1000))
     if o["out"]:
         from ..io import save_dataset
 
-        summary["out"] = save_dataset(swim_trajectory(cell, min(o["elements"], 1000)), o["out"])
+        summary["out"] = save_dataset(run, o["out"])
+    if o["animate"]:
+        from ..viz import animate_swimmer3d
+
+        summary["animation"] = animate_swimmer3d(run, o["animate"], cell.cell.length, every=2)
     emit(summary, o["as_json"], BACTERIUM_UNITS)

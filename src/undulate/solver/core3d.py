@@ -33,8 +33,9 @@ class Motion3D:
             for rate-driven joints, solved for torque-driven ones).
         joint_torques: ``(steps, joints)`` the motor torque of each joint about its axis
             (given, or measured from the forces on its sub-body), N m.
-        residual_force, residual_torque: ``(steps,)`` |net force| / sum |f| and
-            |net torque| / sum |q x f| from the element forces (external loads included).
+        residual_force, residual_torque: ``(steps,)`` ``|net force| / sum |f|`` and
+            ``|net torque| / sum |q x f|`` from the element forces (external loads
+            included).
         dissipation: ``(steps,)`` sum of f . v over the elements (W).
         forces: ``(steps, slender elements, 3)`` slender element forces (N), or None.
     """
