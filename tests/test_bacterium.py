@@ -309,3 +309,21 @@ def test_cli_animates_in_3d(tmp_path):
     from PIL import Image
 
     assert Image.open(path).n_frames > 10
+
+
+def test_cylinder_body_has_more_drag_than_the_spheroid_and_spins_slower():
+    """Tirado & Garcia de la Torre's cylinder against the spheroid of the same length and
+    width: every drag is larger, and the body rate (the most sensitive output) falls."""
+    from undulate.flagella.bacterium import cylinder_drag
+
+    spheroid = CellBody("spheroid").drag(MU)
+    cylinder = CellBody("cylinder").drag(MU)
+    for key in spheroid:
+        assert cylinder[key] > spheroid[key], key
+    a = swim_axial(Bacterium(cell=CellBody("spheroid")))
+    b = swim_axial(Bacterium(cell=CellBody("cylinder")))
+    assert b["body_rate"] < a["body_rate"]
+    long = cylinder_drag(30e-6, 1e-6, MU)  # slender limit: axial spin of a long cylinder
+    assert long["axial_rotation"] / (np.pi * MU * 1e-12 * 30e-6) == pytest.approx(1.0, abs=0.05)
+    with pytest.raises(ParameterError, match="cylinder fits"):
+        CellBody("cylinder", length=1e-6, width=0.9e-6)

@@ -11,13 +11,17 @@ from ._common import POSITIVE, Fail, Number, check_outputs, emit, given, run_gua
 @click.option(
     "--body",
     "body_shape",
-    type=click.Choice(["spheroid", "sphere"]),
+    type=click.Choice(["spheroid", "sphere", "cylinder"]),
     default="spheroid",
     show_default=True,
     help="Cell-body shape.",
 )
 @click.option(
-    "--body-length", type=POSITIVE, default=2.5e-6, show_default=True, help="Spheroid length, m."
+    "--body-length",
+    type=POSITIVE,
+    default=2.5e-6,
+    show_default=True,
+    help="Spheroid or cylinder length, m.",
 )
 @click.option(
     "--body-width",

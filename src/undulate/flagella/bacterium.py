@@ -40,15 +40,54 @@ from ..bodies3d import Joint, rigid_body, sphere_resistance, spheroid_drag, sphe
 from ..errors import ParameterError, require_positive
 from .helix import Helix
 
-BODY_SHAPES = ("spheroid", "sphere")
+BODY_SHAPES = ("spheroid", "sphere", "cylinder")
+#: Aspect ratios (length / width) covered by Tirado & Garcia de la Torre's cylinder fits.
+CYLINDER_ASPECT = (2.0, 30.0)
 MOTOR_MODES = ("rate", "torque", "curve")
 TWO_PI = 2 * np.pi
 
 
+def cylinder_drag(length: float, width: float, viscosity: float) -> dict:
+    """Drag of a circular cylinder of ``length`` L and diameter d (aspect p = L / d in
+    [2, 30]) by the fits of Tirado & Garcia de la Torre (1979, J. Chem. Phys. 71, 2581;
+    1980, 73, 1986), as used for E. coli bodies by the RFTMultiflagella code:
+
+        axial translation       2 pi mu L / (ln p - 0.207 + 0.980/p - 0.133/p^2)
+        transverse translation  4 pi mu L / (ln p + 0.839 + 0.185/p + 0.233/p^2)
+        transverse rotation     (pi/3) mu L^3 / (ln p - 0.662 + 0.917/p - 0.050/p^2)
+        axial rotation          3.841 pi mu L d^2 / 4 (1 + 1.119e-4 + 0.6884/p - 0.2019/p^2)
+
+    (N s/m and N s m)."""
+    L = require_positive("body length", length)
+    d = require_positive("body width", width)
+    mu = require_positive("viscosity", viscosity)
+    p = L / d
+    low, high = CYLINDER_ASPECT
+    if not low <= p <= high:
+        raise ParameterError(
+            f"the cylinder fits cover length / width from {low:g} to {high:g}, got {p:.3g}"
+        )
+    lnp = np.log(p)
+    return {
+        "axial_translation": 2 * np.pi * mu * L / (lnp - 0.207 + 0.980 / p - 0.133 / p**2),
+        "transverse_translation": 4 * np.pi * mu * L / (lnp + 0.839 + 0.185 / p + 0.233 / p**2),
+        "axial_rotation": 3.841
+        * np.pi
+        * mu
+        * L
+        * d
+        * d
+        / 4
+        * (1 + 1.119e-4 + 0.6884 / p - 0.2019 / p**2),
+        "transverse_rotation": (np.pi / 3) * mu * L**3 / (lnp - 0.662 + 0.917 / p - 0.050 / p**2),
+    }
+
+
 @dataclass(frozen=True)
 class CellBody:
-    """The cell body: a prolate ``spheroid`` of ``length`` x ``width`` or a ``sphere`` of
-    diameter ``width`` (m). Default: E. coli, 2.5 x 0.88 um."""
+    """The cell body: a prolate ``spheroid`` or a circular ``cylinder`` of ``length`` x
+    ``width``, or a ``sphere`` of diameter ``width`` (m). Default: E. coli, a 2.5 x
+    0.88 um spheroid (a spheroid has less drag than a cylinder of the same size)."""
 
     shape: str = "spheroid"
     length: float = 2.5e-6
@@ -63,6 +102,8 @@ class CellBody:
             raise ParameterError(
                 f"a prolate spheroid needs width <= length, got {self.width:g} > {self.length:g} m"
             )
+        if self.shape == "cylinder":
+            cylinder_drag(self.length, self.width, 1.0)  # refuses aspect ratios out of range
 
     @property
     def rear(self) -> float:
@@ -81,12 +122,21 @@ class CellBody:
                 "axial_rotation": r,
                 "transverse_rotation": r,
             }
+        if self.shape == "cylinder":
+            return cylinder_drag(self.length, self.width, viscosity)
         return spheroid_drag(0.5 * self.length, 0.5 * self.width, viscosity)
 
     def resistance(self, viscosity: float) -> np.ndarray:
+        """6x6 resistance about the centre, axis along x (fore-aft symmetric: no
+        coupling)."""
         if self.shape == "sphere":
             return sphere_resistance(0.5 * self.width, viscosity)
-        return spheroid_resistance(0.5 * self.length, 0.5 * self.width, viscosity)
+        if self.shape == "spheroid":
+            return spheroid_resistance(0.5 * self.length, 0.5 * self.width, viscosity)
+        d = self.drag(viscosity)
+        translation = [d["axial_translation"]] + [d["transverse_translation"]] * 2
+        rotation = [d["axial_rotation"]] + [d["transverse_rotation"]] * 2
+        return np.diag(translation + rotation)
 
 
 @dataclass(frozen=True)
