@@ -323,7 +323,7 @@ def test_cylinder_body_has_more_drag_than_the_spheroid_and_spins_slower():
     a = swim_axial(Bacterium(cell=CellBody("spheroid")))
     b = swim_axial(Bacterium(cell=CellBody("cylinder")))
     assert b["body_rate"] < a["body_rate"]
-    long = cylinder_drag(30e-6, 1e-6, MU)  # slender limit: axial spin of a long cylinder
-    assert long["axial_rotation"] / (np.pi * MU * 1e-12 * 30e-6) == pytest.approx(1.0, abs=0.05)
+    long = cylinder_drag(29e-6, 1e-6, MU)  # slender limit: axial spin of a long cylinder
+    assert long["axial_rotation"] / (np.pi * MU * 1e-12 * 29e-6) == pytest.approx(1.0, abs=0.05)
     with pytest.raises(ParameterError, match="cylinder fits"):
         CellBody("cylinder", length=1e-6, width=0.9e-6)
