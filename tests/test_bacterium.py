@@ -327,3 +327,15 @@ def test_cylinder_body_has_more_drag_than_the_spheroid_and_spins_slower():
     assert long["axial_rotation"] / (np.pi * MU * 1e-12 * 29e-6) == pytest.approx(1.0, abs=0.05)
     with pytest.raises(ParameterError, match="cylinder fits"):
         CellBody("cylinder", length=1e-6, width=0.9e-6)
+
+
+def test_rotational_diffusion_of_a_sphere_and_of_the_whole_cell():
+    from undulate.flagella.bacterium import BOLTZMANN, rotational_diffusion
+
+    sphere = Bacterium(cell=CellBody("sphere", width=2e-6))
+    d = rotational_diffusion(sphere, 298.15, n_elements=500, phases=4)
+    expected = BOLTZMANN * 298.15 / (8 * np.pi * MU * 1e-18)
+    assert d["body_only"] == pytest.approx(expected, rel=1e-10)
+    e_coli = rotational_diffusion(Bacterium(), 298.15, n_elements=500, phases=4)
+    assert e_coli["with_flagellum"] < e_coli["body_only"]  # the helix adds rotational drag
+    assert 0.005 < e_coli["with_flagellum"] < 0.06  # below the measured 0.057-0.06 rad^2/s

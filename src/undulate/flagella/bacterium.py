@@ -427,3 +427,33 @@ def _at_phases(cell: Bacterium, n_elements: int, helix_phase, joint: Joint):
     )
     body = rigid_body((0.0, 0.0, 0.0), cell.cell.resistance(cell.viscosity), len(phase))
     return (body + flagellum).with_joints([joint])
+
+
+BOLTZMANN = 1.380649e-23  # J/K (exact, SI 2019)
+
+
+def rotational_diffusion(
+    cell: Bacterium, temperature: float = 298.15, n_elements: int = 2000, phases: int = 12
+) -> dict:
+    """Passive rotational diffusion coefficients (rad^2/s) of the cell with its motor
+    locked, ``D_r = k_B T`` times the mean transverse rotational entry of the inverse
+    grand resistance (the rotational mobility does not depend on the reference point),
+    for the body alone and for the body with its rigid helix (averaged over phases). A
+    rigid-bundle model is expected to under-predict the orientational noise of swimming
+    cells (measured about 0.057 to 0.06 rad^2/s), so use the measured value for
+    run-and-tumble statistics."""
+    from ..solver.core3d import resistance_matrix
+
+    require_positive("temperature", temperature)
+    kT = BOLTZMANN * temperature
+    body = rigid_body((0.0, 0.0, 0.0), cell.cell.resistance(cell.viscosity))
+    alone = np.linalg.inv(resistance_matrix(body)[0])
+    phase = np.arange(int(phases)) * TWO_PI / int(phases)
+    whole = resistance_matrix(_at_phases(cell, n_elements, phase, cell.joint("rate", 0.0)))
+    mobility = np.linalg.inv(whole)
+    transverse = 0.5 * (mobility[:, 4, 4] + mobility[:, 5, 5])
+    return {
+        "body_only": float(kT * 0.5 * (alone[4, 4] + alone[5, 5])),
+        "with_flagellum": float(kT * transverse.mean()),
+        "temperature": float(temperature),
+    }
