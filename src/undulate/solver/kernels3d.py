@@ -192,13 +192,14 @@ def _step_tables(
         for i in range(3):
             pts[j, i] = (point[j, i] - ref[i]) / L
     table = np.empty((M, T_COLUMNS))
+    inv_L, inv_c0 = 1.0 / L, 1.0 / c0
     for m in range(M):
         for i in range(3):
-            table[m, T_Q + i] = (s_pos[k, m, i] - ref[i]) / L
-            table[m, T_D + i] = s_vel[k, m, i] / L
+            table[m, T_Q + i] = (s_pos[k, m, i] - ref[i]) * inv_L
+            table[m, T_D + i] = s_vel[k, m, i] * inv_L
             table[m, T_T + i] = s_tan[k, m, i]
-        table[m, T_A] = s_a[k, m] / c0
-        table[m, T_N] = s_n[k, m] / c0
+        table[m, T_A] = s_a[k, m] * inv_c0
+        table[m, T_N] = s_n[k, m] * inv_c0
         j = s_joint[m]
         if j >= 0 and joint_column[j] < 0:
             ux, uy, uz = _joint_velocity(axis, pts, j, table[m, 0], table[m, 1], table[m, 2])
