@@ -4,7 +4,7 @@ the observed speed (about 190 um/s, Gray 1955) marked.
 
 (A) U / c against K for the free swimmer with a 1 um head, the free tail alone, the tail
 with recoil held, the infinite-wave value and the Gray-Hancock formula. (B) Speed
-against the head radius at the default tail (Gray-Hancock coefficients, K about 1.8).
+against the head radius at the default tail (Gray-Hancock coefficients, K about 1.7).
 """
 
 from __future__ import annotations
