@@ -1,0 +1,359 @@
+"""Run-and-tumble populations in 3D: parameters, turn-angle laws, concentration fields,
+the simulator and the statistics measured from its output.
+
+A :class:`RunTumble` model is declared as data (speed, run and tumble times, turn-angle
+law, rotational diffusion, chemotactic kernel); :func:`simulate_population` runs N cells
+with the compiled kernel of :mod:`.kernels` and returns an ``xarray.Dataset``;
+:func:`population_summary` measures the effective diffusivity (slope of the mean-square
+displacement) and the drift velocity and puts the closed forms of :mod:`.theory` beside
+them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ParameterError, require_positive
+from . import kernels, theory
+
+#: Berg & Brown (1972) turn angles, as recalled: mean 68 degrees, SD 36 degrees. Modelled
+#: as a normal law in the angle truncated to [0, 180] degrees whose truncated mean and SD
+#: are these (location 62.69, scale 41.41 degrees); its <cos theta> is 0.317.
+BERG_BROWN_ANGLE = (68.0, 36.0)
+_BERG_BROWN_NORMAL = (62.687803691, 41.411371050)
+TABLE_SIZE = 4097
+
+
+@dataclass(frozen=True)
+class TurnAngles:
+    """A turn-angle law as the cosines at equal steps of probability (the inverse CDF,
+    interpolated linearly), ``(TABLE_SIZE,)`` increasing from the largest angle."""
+
+    cosines: np.ndarray
+    name: str
+
+    @property
+    def mean_cos(self) -> float:
+        """<cos theta> of the interpolated law (trapezoid mean of the inverse CDF)."""
+        c = self.cosines
+        return float(0.5 * (c[1:] + c[:-1]).mean())
+
+    @property
+    def mean_angle_deg(self) -> float:
+        """Mean turn angle, degrees (midpoint rule on the inverse CDF)."""
+        mid = 0.5 * (self.cosines[1:] + self.cosines[:-1])
+        return float(np.degrees(np.arccos(np.clip(mid, -1, 1))).mean())
+
+    @classmethod
+    def from_angles(cls, angles_deg, name: str = "empirical") -> TurnAngles:
+        """The empirical law of observed turn angles (degrees, in [0, 180])."""
+        a = np.asarray(angles_deg, dtype=float)
+        if a.size < 2 or not np.all(np.isfinite(a)) or a.min() < 0 or a.max() > 180:
+            raise ParameterError("turn angles must be two or more finite values in [0, 180] deg")
+        q = np.quantile(np.cos(np.radians(a)), np.linspace(0, 1, TABLE_SIZE))
+        return cls(q, name)
+
+    @classmethod
+    def berg_brown(cls) -> TurnAngles:
+        """Berg & Brown's turn angles (see BERG_BROWN_ANGLE): mean 68, SD 36 degrees,
+        <cos theta> = 0.317."""
+        from scipy.stats import truncnorm
+
+        mean, sd = _BERG_BROWN_NORMAL
+        law = truncnorm((0 - mean) / sd, (180 - mean) / sd, loc=mean, scale=sd)
+        angles = law.ppf(np.linspace(0, 1, TABLE_SIZE)[::-1])  # large angles first
+        return cls(np.cos(np.radians(angles)), "berg-brown")
+
+    @classmethod
+    def with_mean_cos(cls, mean_cos: float) -> TurnAngles:
+        """A von Mises-Fisher law on the sphere with the given <cos theta> in (-1, 1)
+        (uniform at 0, mirrored for negative values)."""
+        from scipy.optimize import brentq
+
+        m = float(mean_cos)
+        if not -1 < m < 1:
+            raise ParameterError(f"the mean cosine of the turn angle must be in (-1, 1), got {m}")
+        u = np.linspace(0, 1, TABLE_SIZE)
+        if abs(m) < 1e-12:
+            return cls(2 * u - 1, "uniform")
+        target = abs(m)
+        kappa = brentq(lambda k: 1 / np.tanh(k) - 1 / k - target, 1e-9, 1e6, xtol=1e-14)
+        cos = 1 + np.log(u + (1 - u) * np.exp(-2 * kappa)) / kappa
+        cos[0] = -1.0
+        table = cos if m > 0 else -cos[::-1]
+        return cls(table, f"von Mises-Fisher <cos>={m:g}")
+
+
+@dataclass(frozen=True)
+class RunTumble:
+    """A run-and-tumble model (SI units). Defaults: Berg & Brown (1972) with
+    rotational diffusion 0.06 rad^2/s, no chemotaxis."""
+
+    speed: float = 14.2e-6
+    run_time: float = 0.86
+    tumble_time: float = 0.14
+    turn: TurnAngles = field(default_factory=TurnAngles.berg_brown)
+    rotational_diffusion: float = 0.06
+    gain: float = 0.0  # kernel gain kappa: 1/s per unit concentration x s
+    kernel_time: float = 0.5  # s
+
+    def __post_init__(self):
+        require_positive("speed", self.speed)
+        require_positive("run_time", self.run_time)
+        require_positive("kernel_time", self.kernel_time)
+        for name in ("tumble_time", "rotational_diffusion"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise ParameterError(f"{name} must be finite and >= 0, got {value!r}")
+        if not np.isfinite(self.gain):
+            raise ParameterError(f"gain must be finite, got {self.gain!r}")
+
+    @classmethod
+    def from_bacterium(cls, cell=None, model: str = "axial", **kwargs) -> RunTumble:
+        """A model whose run speed is the swimming speed of a flagellated cell
+        (:class:`undulate.flagella.Bacterium`, E. coli by default) from its axial or
+        element model: motor to population in one call."""
+        from ..flagella.bacterium import Bacterium, swim_axial, swim_elements
+
+        cell = cell or Bacterium()
+        result = swim_axial(cell) if model == "axial" else swim_elements(cell)
+        return cls(speed=abs(result["speed"]), **kwargs)
+
+    def theory(self, gradient: float = 0.0) -> dict:
+        """Closed forms for this model: effective diffusivity and (with tumbles made
+        instantaneous, as the formula assumes) drift velocity up ``gradient``."""
+        alpha = self.turn.mean_cos
+        return {
+            "effective_diffusivity": float(
+                theory.effective_diffusivity(
+                    self.speed, self.run_time, self.tumble_time, alpha, self.rotational_diffusion
+                )
+            ),
+            "drift_velocity": float(
+                theory.drift_velocity(
+                    gradient,
+                    self.speed,
+                    1 / self.run_time,
+                    self.gain,
+                    self.kernel_time,
+                    alpha,
+                    self.rotational_diffusion,
+                )
+            ),
+            "mean_cos": alpha,
+        }
+
+
+@dataclass(frozen=True)
+class Field:
+    """A concentration field: ``linear`` ``c = c0 + g x`` (params g, c0), ``point``
+    ``q / (4 pi r)`` around (x, y, z) (params q, x, y, z), ``none``, or ``function``: any
+    Python callable of positions ``(cells, 3)`` returning ``(cells,)`` (run one step at
+    a time: slower)."""
+
+    kind: str = "none"
+    params: tuple = ()
+    function: object = None
+
+    @classmethod
+    def linear(cls, gradient: float, offset: float = 0.0) -> Field:
+        return cls("linear", (float(gradient), float(offset)))
+
+    @classmethod
+    def point(cls, strength: float, where=(0.0, 0.0, 0.0)) -> Field:
+        return cls("point", (float(strength), *map(float, where)))
+
+    def code(self) -> int:
+        return {
+            "none": kernels.FIELD_NONE,
+            "linear": kernels.FIELD_LINEAR,
+            "point": kernels.FIELD_POINT,
+            "function": kernels.FIELD_GIVEN,
+        }[self.kind]
+
+    def values(self, positions: np.ndarray) -> np.ndarray:
+        """Concentrations at ``positions`` ``(cells, 3)`` (NumPy; the kernel has its own)."""
+        x = positions
+        if self.kind == "linear":
+            return self.params[1] + self.params[0] * x[:, 0]
+        if self.kind == "point":
+            r = np.linalg.norm(x - np.array(self.params[1:]), axis=1)
+            return self.params[0] / (4 * np.pi * np.maximum(r, 1e-12))
+        if self.kind == "function":
+            c = np.asarray(self.function(x), dtype=float)
+            if c.shape != (len(x),) or not np.all(np.isfinite(c)):
+                raise ParameterError(
+                    "the concentration function must return one finite value per cell"
+                )
+            return c
+        return np.zeros(len(x))
+
+
+def _vmf_kappa(mean_cos: float) -> float:
+    """Concentration of the von Mises-Fisher step with this mean cosine (0: no diffusion)."""
+    from scipy.optimize import brentq
+
+    if mean_cos >= 1.0:
+        return 0.0
+    if mean_cos > 1 - 1e-9:
+        return 1.0 / (1.0 - mean_cos)  # coth k - 1/k = 1 - 1/k for large k
+    return float(brentq(lambda k: 1 / np.tanh(k) - 1 / k - mean_cos, 1e-9, 1e12, xtol=1e-12))
+
+
+def simulate_population(
+    model: RunTumble,
+    cells: int = 10_000,
+    duration: float = 200.0,
+    *,
+    dt: float = 0.01,
+    field: Field | None = None,
+    seed: int = 0,
+    sample_interval: float = 1.0,
+    record_tumbling: bool = False,
+    progress: bool = False,
+):
+    """Simulate ``cells`` cells from the origin, isotropic directions, adapted to the
+    concentration there, for ``duration`` s at step ``dt``. Returns an ``xarray.Dataset``:
+    ``position`` ``(time, cell, space)`` every ``sample_interval`` s (and ``tumbling``
+    when asked), per-cell ``tumbles``, ``run_time`` and ``tumble_time`` totals, and the
+    model in the attributes. Same seed, same result, whatever the number of threads."""
+    import xarray as xr
+    from tqdm import tqdm
+
+    field = field or Field()
+    n = int(cells)
+    if not 1 <= n <= 10**7:
+        raise ParameterError(f"cells must be 1 to 1e7, got {cells}")
+    require_positive("duration", duration)
+    require_positive("dt", dt)
+    if dt > 0.1 * min(model.run_time, model.tumble_time or np.inf, model.kernel_time):
+        raise ParameterError(
+            f"dt = {dt:g} s is not small against the run, tumble and kernel "
+            "times (at most a tenth of each)"
+        )
+    steps = round(duration / dt)
+    every = max(1, round(sample_interval / dt))
+    rng = np.random.default_rng(seed)
+    state = np.zeros((n, kernels.N_STATE))
+    e = rng.normal(size=(n, 3))
+    state[:, kernels.S_E : kernels.S_E + 3] = e / np.linalg.norm(e, axis=1, keepdims=True)
+    c0 = field.values(np.zeros((n, 3)))
+    for i in range(3):
+        state[:, kernels.S_M + i] = c0
+    streams = kernels.seed_states(int(rng.integers(2**63)), n)
+    counters = np.zeros((n, kernels.N_COUNTERS))
+    width = 4 if record_tumbling else 3
+    samples = np.zeros((steps // every, n, width))
+    kappa_r = (
+        _vmf_kappa(np.exp(-2 * model.rotational_diffusion * dt))
+        if (model.rotational_diffusion > 0)
+        else 0.0
+    )
+    table = np.ascontiguousarray(model.turn.cosines, dtype=float)
+    args = (
+        dt,
+        model.speed,
+        1 / model.run_time,
+        model.tumble_time,
+        kappa_r,
+        model.gain,
+        model.kernel_time,
+        table,
+    )
+    chunk = every * max(1, round(1.0 / (dt * every)))  # about 1 s of simulated time
+    if field.kind == "function":
+        chunk = 1
+    done = 0
+    with tqdm(total=steps * dt, unit="sim s", disable=not progress, leave=False) as bar:
+        while done < steps:
+            m = min(chunk, steps - done)
+            if field.kind == "function":
+                params = field.values(state[:, :3])
+            else:
+                params = np.asarray(field.params, dtype=float)
+            first = done // every
+            view = samples[first : (done + m) // every]
+            if field.kind == "function" and (done + 1) % every:
+                view = samples[0:0]
+            kernels.advance(state, streams, counters, m, *args, field.code(), params, every, view)
+            if field.kind == "function" and (done + 1) % every == 0:
+                samples[(done + 1) // every - 1, :, :3] = state[:, :3]
+                if record_tumbling:
+                    samples[(done + 1) // every - 1, :, 3] = state[:, kernels.S_TUMBLING]
+            done += m
+            bar.update(m * dt)
+    time = (np.arange(len(samples)) + 1) * every * dt
+    data = {
+        "position": (("time", "cell", "space"), samples[..., :3], {"units": "m"}),
+        "tumbles": (("cell",), counters[:, kernels.C_TUMBLES].astype(np.int64), {"units": "1"}),
+        "run_time": (("cell",), counters[:, kernels.C_RUN_TIME], {"units": "s"}),
+        "tumble_time": (("cell",), counters[:, kernels.C_TUMBLE_TIME], {"units": "s"}),
+    }
+    if record_tumbling:
+        data["tumbling"] = (("time", "cell"), samples[..., 3].astype(np.int8), {"units": "1"})
+    theory_values = model.theory(field.params[0] if field.kind == "linear" else 0.0)
+    return xr.Dataset(
+        data,
+        coords={"time": ("time", time, {"units": "s"}), "space": ("space", ["x", "y", "z"])},
+        attrs={
+            "model": "run and tumble",
+            "speed": model.speed,
+            "mean_run_time": model.run_time,
+            "mean_tumble_time": model.tumble_time,
+            "turn_angles": model.turn.name,
+            "mean_cos": theory_values["mean_cos"],
+            "rotational_diffusion": model.rotational_diffusion,
+            "gain": model.gain,
+            "kernel_time": model.kernel_time,
+            "field": field.kind,
+            "field_params": list(field.params),
+            "dt": dt,
+            "seed": int(seed),
+            "rate_clamped_steps": int(counters[:, kernels.C_CLAMPED].sum()),
+        },
+    )
+
+
+def population_summary(
+    ds, model: RunTumble, gradient: float = 0.0, fit_lags=(20.0, 60.0), discard: float = 30.0
+) -> dict:
+    """Statistics of a simulated population beside the closed forms:
+    ``effective_diffusivity`` from the slope of the MSD (from the start) over
+    ``fit_lags`` (s), ``drift_velocity`` along x after ``discard`` s with its standard
+    error over cells, mean run and tumble times and the tumbling fraction."""
+    t = ds["time"].values
+    x = ds["position"].values
+    msd = np.mean(np.sum(x**2, axis=-1), axis=1)
+    lo, hi = fit_lags
+    window = (t >= lo) & (t <= hi)
+    if window.sum() < 2:
+        raise ParameterError(
+            f"need samples between {lo:g} and {hi:g} s to fit the MSD (the run lasts {t[-1]:g} s)"
+        )
+    slope = np.polyfit(t[window], msd[window], 1)[0]
+    start = np.argmin(np.abs(t - discard)) if t[-1] > discard else 0
+    span = t[-1] - t[start]
+    shift = x[-1, :, 0] - x[start, :, 0]
+    run_total = ds["run_time"].values.sum()
+    tumble_total = ds["tumble_time"].values.sum()
+    tumbles = ds["tumbles"].values.sum()
+    expected = model.theory(gradient)
+    return {
+        "effective_diffusivity": float(slope / 6),
+        "effective_diffusivity_theory": expected["effective_diffusivity"],
+        "drift_velocity": float(shift.mean() / span) if span > 0 else None,
+        "drift_velocity_stderr": float(shift.std(ddof=1) / np.sqrt(len(shift)) / span)
+        if span > 0 and len(shift) > 1
+        else None,
+        "drift_velocity_theory": expected["drift_velocity"],
+        "mean_run_time": float(run_total / tumbles) if tumbles else None,
+        "mean_tumble_time": float(tumble_total / tumbles) if tumbles and tumble_total else 0.0,
+        "tumble_fraction": float(tumble_total / (run_total + tumble_total)),
+        "mean_speed": float(model.speed * run_total / (run_total + tumble_total)),
+        "run_speed": model.speed,
+        "mean_cos": expected["mean_cos"],
+        "cells": int(x.shape[1]),
+        "duration": float(t[-1]),
+    }

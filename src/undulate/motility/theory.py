@@ -1,0 +1,81 @@
+"""Closed forms of run-and-tumble motility: effective diffusivity, chemotactic drift, the
+1D Schnitzer limit and the mean-square displacement of a persistent random walk.
+
+Notation: run speed v, mean run time tau_r = 1 / lambda, mean tumble time tau_t, mean
+cosine of the turn angle alpha, rotational diffusion D_r during runs.
+
+References
+----------
+Lovely, P. S. & Dahlquist, F. W. (1975). Statistical measures of bacterial motility and
+chemotaxis. J. Theor. Biol. 50, 477-496.
+Schnitzer, M. J. (1993). Theory of continuum random walks and application to chemotaxis.
+Phys. Rev. E 48, 2553-2568.
+de Gennes, P.-G. (2004). Chemotaxis: the role of internal delays. Eur. Biophys. J. 33,
+691-693.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def decorrelation_rate(run_time: float, mean_cos: float, rotational_diffusion: float) -> float:
+    """Rate at which a run's direction forgets itself in run time, 1/s:
+    ``beta = (1 - alpha) / tau_r + 2 D_r``."""
+    return (1.0 - mean_cos) / run_time + 2.0 * rotational_diffusion
+
+
+def effective_diffusivity(speed, run_time, tumble_time=0.0, mean_cos=0.0, rotational_diffusion=0.0):
+    """Long-time diffusivity (m^2/s) in 3D,
+
+        D_eff = v^2 tau_r^2 / [3 (tau_r + tau_t)(1 - alpha + 2 D_r tau_r)],
+
+    Lovely & Dahlquist's ``v^2 tau_r / (3 (1 - alpha))`` extended by the fraction of time
+    spent running, ``tau_r / (tau_r + tau_t)``, and by rotational diffusion, which adds
+    ``2 D_r`` to the rate at which the direction decorrelates during a run."""
+    tau = np.asarray(run_time, dtype=float)
+    return (
+        np.asarray(speed) ** 2
+        * tau**2
+        / (3 * (tau + tumble_time) * (1 - np.asarray(mean_cos) + 2 * rotational_diffusion * tau))
+    )
+
+
+def msd_persistent(lag, speed, run_time, mean_cos=0.0, rotational_diffusion=0.0):
+    """Mean-square displacement (m^2) at ``lag`` (s) of a 3D persistent random walk with
+    instantaneous tumbles: ``6 D [t - tau_c (1 - exp(-t / tau_c))]`` with
+    ``tau_c = 1 / beta`` and ``D = v^2 tau_c / 3`` (ballistic ``v^2 t^2`` at short lags,
+    diffusive ``6 D t`` at long ones)."""
+    t = np.asarray(lag, dtype=float)
+    tau_c = 1.0 / decorrelation_rate(run_time, mean_cos, rotational_diffusion)
+    D = speed**2 * tau_c / 3.0
+    return 6 * D * (t - tau_c * (1 - np.exp(-t / tau_c)))
+
+
+def drift_velocity(
+    gradient, speed, base_rate, gain, kernel_time, mean_cos=0.0, rotational_diffusion=0.0
+):
+    """Chemotactic drift (m/s) up a linear gradient ``c = g x`` (first order in g, 3D,
+    instantaneous tumbles) for the adapting kernel ``K(s) = gain (s / tau^2)(1 - s/(2 tau))
+    exp(-s / tau)``:
+
+        V_d = (1 - alpha) g v^2 gain tau / [3 beta (1 + beta tau)^3],
+        beta = lambda_0 (1 - alpha) + 2 D_r
+
+    (the kernel's Laplace transform ``gain beta tau / (1 + beta tau)^3`` weighted by the
+    run-persistence exponential, as in de Gennes 2004)."""
+    beta = base_rate * (1 - mean_cos) + 2 * rotational_diffusion
+    return (
+        (1 - mean_cos)
+        * np.asarray(gradient)
+        * speed**2
+        * gain
+        * kernel_time
+        / (3 * beta * (1 + beta * kernel_time) ** 3)
+    )
+
+
+def schnitzer_drift(speed, rate_up, rate_down):
+    """1D run-and-tumble drift with direction-dependent tumble rates (Schnitzer 1993):
+    ``V = v (lambda_- - lambda_+) / (lambda_- + lambda_+)`` (m/s)."""
+    return speed * (rate_down - rate_up) / (rate_down + rate_up)
