@@ -220,12 +220,16 @@ def _leaves(summary: Mapping, prefix: str = ""):
 
 
 def units_block(summary: Mapping, table: Mapping[str, str]) -> dict:
-    """Units of the numeric keys of ``summary`` found in ``table`` (dotted for nested)."""
-    return {
-        key: table[key]
-        for key, value in _leaves(summary)
-        if key in table and (_numeric(value) or value is None)
-    }
+    """Units of the numeric keys of ``summary`` found in ``table`` (dotted for nested; a
+    table entry for a mapping's own key covers all its entries, e.g. counts by reason)."""
+    block = {}
+    for key, value in _leaves(summary):
+        if not (_numeric(value) or value is None):
+            continue
+        unit = table.get(key, table.get(key.split(".", 1)[0]))
+        if unit is not None:
+            block[key] = unit
+    return block
 
 
 def missing_units(summary: Mapping) -> list[str]:
@@ -337,4 +341,50 @@ SPERM_UNITS = {
     "elements": "1",
     "max_residual_force": "1",
     "max_residual_torque": "1",
+}
+
+#: ``undulate run-tumble``.
+RUN_TUMBLE_UNITS = {
+    **COMMON_UNITS,
+    "effective_diffusivity": "m2 s-1",
+    "effective_diffusivity_theory": "m2 s-1",
+    "drift_velocity": "m s-1",
+    "drift_velocity_stderr": "m s-1",
+    "drift_velocity_theory": "m s-1",
+    "mean_run_time": "s",
+    "mean_tumble_time": "s",
+    "tumble_fraction": "1",
+    "mean_speed": "m s-1",
+    "run_speed": "m s-1",
+    "mean_cos": "1",
+    "cells": "1",
+    "duration": "s",
+}
+
+#: ``undulate tracks``.
+TRACKS_UNITS = {
+    "tracks_used": "1",
+    "pieces_used": "1",
+    "tracks_rejected": "1",
+    "mean_speed": "m s-1",
+    "mean_run_time": "s",
+    "mean_run_time_ci95": "s",
+    "mean_run_time_uncorrected": "s",
+    "runs": "1",
+    "tumbles_detected": "1",
+    "tumbles_estimated": "1",
+    "mean_tumble_time": "s",
+    "tumble_fraction": "1",
+    "mean_tumble_angle": "degree",
+    "mean_cos_tumble_angle": "1",
+    "effective_diffusivity": "m2 s-1",
+    "frame_interval": "s",
+    "detector.speed_drop": "1",
+    "detector.turn_threshold": "1",
+    "detector.min_duration": "s",
+    "detector.min_speed": "m s-1",
+    "detector.smoothing": "1",
+    "detector.direction_frames": "1",
+    "detector.angle_only": "1",
+    "detector.gap_factor": "1",
 }

@@ -109,6 +109,42 @@ def plot_motion(ds, ax=None, snapshots: int = 8):
     return ax if fig is None else fig
 
 
+def plot_tracks_summary(tracks, settings=None, examples: int = 3):
+    """Figure of a track analysis: (A) a few tracks in the x-y plane with detected
+    tumbles marked, (B) the distribution of tumble angles, (C) run durations (log
+    survival, censored runs included). Returns the Figure."""
+    from .figures._common import subplots
+    from .motility.tracks import DetectorSettings, detect, split
+
+    settings = settings or DetectorSettings()
+    pieces = []
+    for track in tracks:
+        for piece in split(track, settings)[0]:
+            pieces.append(detect(piece, settings))
+    fig, (ax_path, ax_angle, ax_run) = subplots(1, 3, figsize=(13, 4))
+    for piece in pieces[:examples]:
+        xy = piece.xyz[:, :2] * 1e6
+        ax_path.plot(*xy.T, "-", lw=0.8)
+        for a, b in piece.tumbles:
+            ax_path.plot(*xy[a:b].T, "r.", ms=3)
+    ax_path.set_aspect("equal", adjustable="datalim")
+    ax_path.set_xlabel("x (µm)")
+    ax_path.set_ylabel("y (µm)")
+    ax_path.set_title("(A) tracks, tumbles in red", fontsize=10)
+    angles = np.degrees([a for p in pieces for a in p.angles if np.isfinite(a)])
+    ax_angle.hist(angles, bins=np.linspace(0, 180, 19), color="0.5")
+    ax_angle.set_xlabel("tumble angle (deg)")
+    ax_angle.set_title(f"(B) {len(angles)} tumbles", fontsize=10)
+    durations = np.sort([r[0] for p in pieces for r in p.runs if not r[1]])
+    if durations.size:
+        survival = 1 - np.arange(durations.size) / durations.size
+        ax_run.semilogy(durations, survival, "k-")
+    ax_run.set_xlabel("run duration (s)")
+    ax_run.set_ylabel("fraction longer (completed runs)")
+    ax_run.set_title("(C) run durations", fontsize=10)
+    return fig
+
+
 def save(fig, path, **savefig_options) -> str:
     """Write a Figure to ``path`` atomically (format by extension); returns the path."""
     from .io.output import FIGURE_FORMATS, atomic_path, output_format

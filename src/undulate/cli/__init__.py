@@ -57,6 +57,8 @@ def main(ctx, debug):
       undulate swimmer three-link --stroke circle --amplitude 0.5 --json
       undulate bacterium --json                         # E. coli, rotating helix, 3D
       undulate sperm --json                             # sea-urchin sperm, beating tail
+      undulate run-tumble --json                        # E. coli population, D_eff
+      undulate tracks cells.csv --units um --json       # runs and tumbles in 3D tracks
       undulate reproduce --out figures/                 # the review's figures
 
     Every command has --help. Units are SI (m, s, Pa s) unless an option says otherwise;
@@ -67,9 +69,19 @@ def main(ctx, debug):
     ctx.meta["undulate.debug"] = debug
 
 
-from . import bacterium, estimate, reproduce, simulate, sperm, swimmer, worm  # noqa: E402
+from . import (  # noqa: E402
+    bacterium,
+    estimate,
+    reproduce,
+    run_tumble,
+    simulate,
+    sperm,
+    swimmer,
+    tracks,
+    worm,
+)
 
-for _module in (simulate, worm, estimate, swimmer, bacterium, sperm, reproduce):
+for _module in (simulate, worm, estimate, swimmer, bacterium, sperm, run_tumble, tracks, reproduce):
     main.add_command(_module.command)
 
 __all__ = ["Fail", "main"]
