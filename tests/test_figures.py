@@ -87,3 +87,16 @@ def test_sperm_figure(tmp_path):
     summary = load("sperm").make(tmp_path, elements=120, frames_per_cycle=40)
     assert summary["held_vs_infinite_wave_max_error"] < 1e-3
     assert summary["speeds_decrease_with_head_size"]
+
+
+def test_run_and_tumble_figure(tmp_path):
+    summary = load("run-and-tumble").make(tmp_path, cells=1500, duration=60.0, drift_cells=1500)
+    assert summary["effective_diffusivity"] == pytest.approx(
+        summary["effective_diffusivity_theory"], rel=0.1
+    )
+    assert summary["max_drift_error_in_standard_errors"] < 4
+
+
+def test_tumble_detector_figure(tmp_path):
+    summary = load("tumble-detector").make(tmp_path, tracks=80, rates=(15.0,))
+    assert summary["recall_at_15_Hz"] > 0.8 and summary["precision_at_15_Hz"] > 0.8

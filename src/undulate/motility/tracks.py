@@ -15,7 +15,8 @@ al. 2012 and Taute et al. 2015; the baseline of the model notes):
    frame still slows the step it falls in, which the central speed averages away;
    candidates at most one frame apart merge; a tumble is a maximal run of candidates;
 4. the tumble angle is the angle between the mean directions over the
-   ``direction_frames`` frames before and after it; runs lie between tumbles, those
+   ``direction_frames`` frames before and after it, for tumbles whose windows stay
+   clear of their neighbours (:func:`_isolated_angles`); runs lie between tumbles, those
    touching a track's end are censored, and the mean run time is the censored
    exponential maximum-likelihood estimate with its chi-square 95% interval, corrected
    for the tumbles too short to span a frame (:func:`truncation_correction`).
@@ -145,7 +146,7 @@ def detect(piece: Piece, settings: DetectorSettings) -> Piece:
     candidate[[0, -1]] = False
     piece.speed = speed
     piece.tumbles = _merged(candidate)
-    piece.angles = [_tumble_angle(u, a, b, settings.direction_frames) for a, b in piece.tumbles]
+    piece.angles = _isolated_angles(d, piece.tumbles, settings.direction_frames)
     piece.runs = _runs(piece.t, piece.tumbles)
     return piece
 
@@ -165,8 +166,28 @@ def _merged(candidate: np.ndarray) -> list:
     return groups
 
 
+def _isolated_angles(u: np.ndarray, tumbles: list, frames: int) -> list:
+    """Tumble angles from the displacements ``u`` (summed, so that the near-stationary
+    frames at a tumble's edges, whose directions are noise, weigh little); NaN for a
+    tumble whose direction windows (``frames`` frames before and after) reach into a
+    neighbouring tumble, whose turn they would mix in. The turn-angle law does not
+    depend on run lengths, so the isolated tumbles measure it; what remains biased is
+    the selection: small turns are missed more often (about +9 degrees at 15 Hz on
+    Berg-Brown angles, see the tumble-detector figure)."""
+    angles = []
+    for k, (a, b) in enumerate(tumbles):
+        previous_end = tumbles[k - 1][1] if k else 0
+        next_start = tumbles[k + 1][0] if k + 1 < len(tumbles) else len(u)
+        if a - previous_end < frames + 1 or next_start - b < frames:
+            angles.append(np.nan)
+        else:
+            angles.append(_tumble_angle(u, a, b, frames))
+    return angles
+
+
 def _tumble_angle(u: np.ndarray, first: int, stop: int, frames: int) -> float:
-    """Angle (rad) between mean directions before and after frames [first, stop)."""
+    """Angle (rad) between the summed displacements before and after frames
+    [first, stop)."""
     before = u[max(0, first - frames) : first].sum(axis=0)
     after = u[stop : stop + frames].sum(axis=0)
     if not before.any() or not after.any():
