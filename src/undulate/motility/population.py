@@ -3,10 +3,10 @@ the simulator and the statistics measured from its output.
 
 A :class:`RunTumble` model is declared as data (speed, run and tumble times, turn-angle
 law, rotational diffusion, chemotactic kernel); :func:`simulate_population` runs N cells
-with the compiled kernel of :mod:`.kernels` and returns an ``xarray.Dataset``;
-:func:`population_summary` measures the effective diffusivity (slope of the mean-square
-displacement) and the drift velocity and puts the closed forms of :mod:`.theory` beside
-them.
+with the compiled kernel of :mod:`undulate.motility.kernels` and returns an
+``xarray.Dataset``; :func:`population_summary` measures the effective diffusivity (slope
+of the mean-square displacement) and the drift velocity and puts the closed forms of
+:mod:`undulate.motility.theory` beside them.
 """
 
 from __future__ import annotations
