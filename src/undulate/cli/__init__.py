@@ -59,6 +59,7 @@ def main(ctx, debug):
       undulate sperm --json                             # sea-urchin sperm, beating tail
       undulate run-tumble --json                        # E. coli population, D_eff
       undulate tracks cells.csv --units um --json       # runs and tumbles in 3D tracks
+      undulate sweep spec.toml --store out.zarr         # many points on Dask, resumable
       undulate reproduce --out figures/                 # the review's figures
 
     Every command has --help. Units are SI (m, s, Pa s) unless an option says otherwise;
@@ -76,12 +77,24 @@ from . import (  # noqa: E402
     run_tumble,
     simulate,
     sperm,
+    sweep,
     swimmer,
     tracks,
     worm,
 )
 
-for _module in (simulate, worm, estimate, swimmer, bacterium, sperm, run_tumble, tracks, reproduce):
+for _module in (
+    simulate,
+    worm,
+    estimate,
+    swimmer,
+    bacterium,
+    sperm,
+    run_tumble,
+    tracks,
+    sweep,
+    reproduce,
+):
     main.add_command(_module.command)
 
 __all__ = ["Fail", "main"]

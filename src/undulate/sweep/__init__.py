@@ -1,0 +1,13 @@
+"""Sweeps and batches on Dask distributed, into a resumable Zarr store.
+
+- :mod:`.spec`: the sweep specification (TOML or dict): command, fixed options, a grid
+  or zipped lists, file lists and globs;
+- :mod:`.runner`: :func:`run` on a local cluster or any scheduler, :func:`status`;
+- :mod:`.store`: crash-safe point records and the Dataset built from them.
+"""
+
+from .runner import run, run_point, status
+from .spec import SweepSpec, command_line
+from .store import SweepStore
+
+__all__ = ["SweepSpec", "SweepStore", "command_line", "run", "run_point", "status"]
