@@ -28,6 +28,8 @@ from pathlib import Path
 
 from ..errors import ParameterError
 
+#: Commands a sweep does not run: sweeps themselves, and figure reproduction.
+NOT_SWEPT = ("sweep", "reproduce")
 #: Keys whose string values may be globs of input files.
 FILE_KEYS = ("file", "skeletons", "path")
 
@@ -72,10 +74,11 @@ class SweepSpec:
             for key in FILE_KEYS:
                 if isinstance(table.get(key), str) and any(c in table[key] for c in "*?["):
                     table[key] = _expand(table[key], base)
-        # a list of files under [fixed] is a sweep over files, one point each
+        # a list of files under [fixed] is a sweep over files, one point each: a `point`
+        # dimension with the files as its coordinate (a grid dimension beside a [grid])
         for key in FILE_KEYS:
             if isinstance(fixed.get(key), list):
-                (zipped if zipped else grid)[key] = fixed.pop(key)
+                (grid if grid else zipped)[key] = fixed.pop(key)
         return cls(str(data["command"]), fixed, grid, zipped)
 
     @classmethod
@@ -114,6 +117,11 @@ class SweepSpec:
             return {"point": list(range(len(next(iter(self.zipped.values())))))}
         return {key: list(values) for key, values in self.grid.items()} or {"point": [0]}
 
+    @property
+    def point_coordinates(self) -> dict:
+        """Inputs of zipped points as coordinates along ``point``."""
+        return {key: list(values) for key, values in self.zipped.items()}
+
     def points(self) -> list[dict]:
         """The options of every point (fixed merged with the swept values), in store
         order (C order over the grid dimensions)."""
@@ -149,6 +157,8 @@ def command_line(command: str, options: dict) -> list[str]:
     cmd = main.commands.get(command)
     if cmd is None:
         raise ParameterError(f"unknown command {command!r}; known: {sorted(main.commands)}")
+    if command in NOT_SWEPT:
+        raise ParameterError(f"command {command!r} cannot be swept")
     if "as_json" not in {p.name for p in cmd.params}:
         raise ParameterError(f"command {command!r} has no --json output to sweep")
     positional = [p.name for p in cmd.params if isinstance(p, click.Argument)]

@@ -118,10 +118,12 @@ class SweepStore:
         }
         for key, by_index in values.items():
             name = key.replace(".", "__")
-            if name in dims:  # an output named like a swept option (e.g. K)
+            if name in dims or name in spec.point_coordinates:  # named like an input (K)
                 name = f"result_{name}"
             data[name] = _variable(key, by_index, dims, shape, n, units)
         coords = {name: (name, _coordinate(v)) for name, v in dims.items()}
+        for name, v in spec.point_coordinates.items():
+            coords[name] = ("point", _coordinate(v))
         return xr.Dataset(
             data,
             coords=coords,
