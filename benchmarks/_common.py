@@ -24,3 +24,13 @@ def print_cases(report: dict, width: int = 34) -> None:
         for key, value in values.items():
             shown = f"{value:.4g}" if isinstance(value, float) else value
             print(f"  {key:>{width}}: {shown}")
+
+
+def emit_report(report: dict, as_json: bool, width: int = 34) -> None:
+    """Print a benchmark report as JSON or as indented cases."""
+    import json
+
+    if as_json:
+        print(json.dumps(report, indent=2))
+    else:
+        print_cases(report, width)

@@ -12,14 +12,13 @@ interval, its median relative width, and seconds per estimate.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from _common import print_cases
+from _common import emit_report
 
 CASES = (("crawl", 6.0, 0.10), ("swim", 1.5, 0.10), ("crawl", 27.0, 0.15))
 
@@ -68,10 +67,7 @@ def main(argv=None):
             "lower_bound_only": int(np.isnan(est).sum()),
             "seconds_per_estimate": float(np.mean([r[4] for r in mine])),
         }
-    if args.json:
-        print(json.dumps(report, indent=2))
-        return
-    print_cases(report, width=28)
+    emit_report(report, args.json, width=28)
 
 
 if __name__ == "__main__":

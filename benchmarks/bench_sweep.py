@@ -18,7 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import print_cases
+from _common import emit_report
 
 
 def main(argv=None):
@@ -71,10 +71,7 @@ def main(argv=None):
         "sweep_over_cli_calls": (len(calls) / t_sweep) / (n_cli / t_cli),
         "sweep_over_serial": t_serial / t_sweep,
     }
-    if args.json:
-        print(json.dumps(report, indent=2))
-        return
-    print_cases(report, width=36)
+    emit_report(report, args.json, width=36)
 
 
 if __name__ == "__main__":

@@ -218,6 +218,21 @@ def _write_spec(tmp_path, spec) -> Path:
     return path
 
 
+def _sweep_command(spec: Path, store: Path, address: str) -> list[str]:
+    """``undulate sweep`` run as its own process against the cluster's scheduler."""
+    return [
+        sys.executable,
+        "-m",
+        "undulate",
+        "sweep",
+        str(spec),
+        "--store",
+        str(store),
+        "--scheduler",
+        address,
+    ]
+
+
 def _wait_for_records(store: Path, count: int, timeout: float = 120.0):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -231,19 +246,7 @@ def test_a_worker_killed_mid_sweep_loses_nothing(tmp_path, cluster):
     address, workers = cluster
     spec = _write_spec(tmp_path, SLOW)
     store = tmp_path / "slow.zarr"
-    client = _spawn(
-        [
-            sys.executable,
-            "-m",
-            "undulate",
-            "sweep",
-            str(spec),
-            "--store",
-            str(store),
-            "--scheduler",
-            address,
-        ]
-    )
+    client = _spawn(_sweep_command(spec, store, address))
     try:
         _wait_for_records(store, 2)
         os.killpg(workers[0].pid, signal.SIGKILL)
@@ -260,17 +263,7 @@ def test_a_killed_client_resumes_with_nothing_lost_or_recomputed(tmp_path, clust
     address, _ = cluster
     spec = _write_spec(tmp_path, SLOW)
     store = tmp_path / "slow.zarr"
-    args = [
-        sys.executable,
-        "-m",
-        "undulate",
-        "sweep",
-        str(spec),
-        "--store",
-        str(store),
-        "--scheduler",
-        address,
-    ]
+    args = _sweep_command(spec, store, address)
     first = _spawn(args)
     try:
         _wait_for_records(store, 3)
