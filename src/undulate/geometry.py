@@ -8,7 +8,7 @@ knows nothing about physics.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .errors import InputError
 
@@ -31,29 +31,43 @@ def as_curves(points, name: str = "points", min_points: int = 2) -> np.ndarray:
         raise InputError(f"{name} has no frames")
     if arr.shape[1] < min_points:
         raise InputError(f"{name} has {arr.shape[1]} point(s) per skeleton; need >= {min_points}")
-    if not np.isfinite(arr).all():
-        bad = ~np.isfinite(arr).all(axis=(1, 2))
-        raise InputError(f"{name}: non-finite coordinates in frame {int(np.argmax(bad))}")
-    zero = _first_zero_length_frame(np.ascontiguousarray(arr))
-    if zero >= 0:
-        raise InputError(f"{name}: zero-length body in frame {zero}")
+    kind, frame = _first_bad_frame(np.ascontiguousarray(arr))
+    if kind == 1:
+        raise InputError(f"{name}: non-finite coordinates in frame {frame}")
+    if kind == 2:
+        raise InputError(f"{name}: zero-length body in frame {frame}")
     return arr
 
 
-@njit(cache=True)
-def _first_zero_length_frame(points) -> int:
-    """Index of the first frame whose polyline has zero length, or -1 (no temporaries)."""
-    for f in range(points.shape[0]):
-        total = 0.0
-        for i in range(1, points.shape[1]):
-            acc = 0.0
-            for k in range(points.shape[2]):
-                d = points[f, i, k] - points[f, i - 1, k]
-                acc += d * d
-            total += np.sqrt(acc)
-        if not total > 1e-300:
-            return f
-    return -1
+@njit(cache=True, parallel=True)
+def _first_bad_frame(points) -> tuple[int, int]:
+    """``(kind, frame)`` of the first frame with a non-finite coordinate (kind 1) or a
+    polyline of zero length (kind 2), or ``(0, -1)``: one pass, parallel over frames."""
+    frames = points.shape[0]
+    kinds = np.zeros(frames, dtype=np.int64)
+    for f in prange(frames):
+        kinds[f] = _frame_kind(points, f)
+    for f in range(frames):
+        if kinds[f] != 0:
+            return kinds[f], f
+    return 0, -1
+
+
+@njit(cache=True, inline="always")
+def _frame_kind(points, f) -> int:
+    total = 0.0
+    for i in range(points.shape[1]):
+        for k in range(points.shape[2]):
+            if not np.isfinite(points[f, i, k]):
+                return 1
+        if i == 0:
+            continue
+        acc = 0.0
+        for k in range(points.shape[2]):
+            d = points[f, i, k] - points[f, i - 1, k]
+            acc += d * d
+        total += np.sqrt(acc)
+    return 0 if total > 1e-300 else 2
 
 
 def segment_lengths(points: np.ndarray) -> np.ndarray:

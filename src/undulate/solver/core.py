@@ -129,22 +129,17 @@ def _rescaled(solution: StepSolution, unit: float) -> StepSolution:
 
 def check_polylines(points: np.ndarray) -> None:
     """Refuse shape sequences the force balance cannot use, naming the frame and point:
-    coincident neighbouring points (a zero-length segment has no direction) and a
-    segment that reverses between two frames (its mid-step direction, the mean of the two,
-    is undefined: frames too far apart, or a head/tail swap)."""
-    tiny = geometry.zero_length_segments(points)
-    if tiny.any():
-        frame, m = np.argwhere(tiny)[0]
+    coincident neighbouring points (a segment no longer than 1e-12 of its frame's mean
+    segment: no direction) and a segment that reverses between two frames (its mid-step
+    direction, the mean of the two, is undefined: frames too far apart, or a head/tail
+    swap). One compiled pass over the points (:func:`kernels.first_bad_segment`)."""
+    kind, frame, m = kernels.first_bad_segment(np.ascontiguousarray(points, dtype=float))
+    if kind == kernels.BAD_ZERO_LENGTH:
         raise InputError(
             f"frame {frame}: points {m} and {m + 1} coincide (a zero-length segment); "
             "resample the skeleton by arclength first"
         )
-    seg = np.diff(points, axis=1)
-    length = geometry.segment_lengths(points)
-    mean = np.hypot(*np.moveaxis(seg[1:] + seg[:-1], -1, 0))
-    reversed_ = mean <= 1e-6 * (length[1:] + length[:-1])
-    if reversed_.any():
-        frame, m = np.argwhere(reversed_)[0]
+    if kind == kernels.BAD_REVERSED:
         raise InputError(
             f"segment {m} (points {m}-{m + 1}) reverses between frames {frame} and "
             f"{frame + 1}: the frames are too far apart or head and tail swapped"

@@ -30,8 +30,56 @@ from numba import njit, prange
 #: Columns of the per-step output array.
 OUT_DX, OUT_DY, OUT_DTHETA, OUT_RES_FORCE, OUT_RES_TORQUE, OUT_DISSIPATION = range(6)
 N_OUT = 6
+#: Kinds of bad segment found by :func:`first_bad_segment`.
+BAD_NONE, BAD_ZERO_LENGTH, BAD_REVERSED = 0, 1, 2
 #: Length of a packed step system: A (upper triangle, 6), b (3) and c (1).
 SYSTEM_SIZE = 10
+
+
+@njit(cache=True, parallel=True)
+def first_bad_segment(points):
+    """``(kind, frame, segment)`` of the first segment (frame by frame, then along the
+    body) that the force balance cannot use: BAD_ZERO_LENGTH, a segment no longer than
+    1e-12 of its frame's mean segment length, or BAD_REVERSED, a segment whose mean over
+    frames k and k+1 is no longer than 1e-6 of their summed lengths; ``(BAD_NONE, -1,
+    -1)`` when all are usable. One pass, parallel over frames, no temporaries but a flag
+    per frame."""
+    frames = points.shape[0]
+    kinds = np.zeros(frames, dtype=np.int64)
+    where = np.zeros(frames, dtype=np.int64)
+    for k in prange(frames):
+        kinds[k], where[k] = _bad_segment_in_frame(points, k)
+    for k in range(frames):
+        if kinds[k] != BAD_NONE:
+            return kinds[k], k, where[k]
+    return BAD_NONE, -1, -1
+
+
+@njit(cache=True, inline="always")
+def _bad_segment_in_frame(points, k):
+    """(kind, segment) of the first unusable segment of frame k (see
+    :func:`first_bad_segment`), or (BAD_NONE, -1)."""
+    frames, n = points.shape[0], points.shape[1]
+    total = 0.0
+    for m in range(n - 1):
+        dx = points[k, m + 1, 0] - points[k, m, 0]
+        dy = points[k, m + 1, 1] - points[k, m, 1]
+        total += np.sqrt(dx * dx + dy * dy)
+    tiny = 1e-12 * total / (n - 1)
+    for m in range(n - 1):
+        dx = points[k, m + 1, 0] - points[k, m, 0]
+        dy = points[k, m + 1, 1] - points[k, m, 1]
+        length = np.sqrt(dx * dx + dy * dy)
+        if not length > tiny:
+            return BAD_ZERO_LENGTH, m
+        if k + 1 < frames:
+            ex = points[k + 1, m + 1, 0] - points[k + 1, m, 0]
+            ey = points[k + 1, m + 1, 1] - points[k + 1, m, 1]
+            following = np.sqrt(ex * ex + ey * ey)
+            mean = np.sqrt((dx + ex) ** 2 + (dy + ey) ** 2)
+            if mean <= 1e-6 * (length + following):
+                return BAD_REVERSED, m
+    return BAD_NONE, -1
 
 
 @njit(cache=True, inline="always")
