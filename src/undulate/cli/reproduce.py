@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from ._common import Fail, run_guarded
+from ._common import Fail, Number, run_guarded
 
 
 @click.command("reproduce")
@@ -18,16 +18,33 @@ from ._common import Fail, run_guarded
     help="Folder for the PNG, SVG and CSV files (created if missing).",
 )
 @click.option("--list", "list_only", is_flag=True, help="List the figures and exit.")
+@click.option(
+    "--jobs",
+    type=Number(low=1, high=256, integer=True),
+    help="Figures made at once, one process each (default: the core count).",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print what was made (or listed) as JSON.")
-def command(names, out_dir, list_only, as_json):
+def command(names, out_dir, list_only, jobs, as_json):
     """Reproduce the review's figures (PNG and SVG, with the numbers behind them as CSV).
 
-    NAMES picks figures (default: all); --list shows them.
+    NAMES picks figures (default: all); --list shows them. Figures are made in parallel
+    processes (--jobs), the most expensive first.
     """
-    run_guarded(lambda: _run(names, out_dir, list_only, as_json))
+    run_guarded(lambda: _run(names, out_dir, list_only, as_json, jobs))
 
 
-def _run(names, out_dir, list_only, as_json):
+def _make(name: str, out_dir: str) -> tuple[dict, float]:
+    """Make one figure in a worker process; returns its summary and wall time (s). The
+    compiled kernels keep all threads: the longest figure is the critical path."""
+    import time
+
+    from .. import figures
+
+    start = time.perf_counter()
+    return figures.load(name).make(out_dir), time.perf_counter() - start
+
+
+def _run(names, out_dir, list_only, as_json, jobs=None):
     import sys
     from pathlib import Path
 
@@ -50,15 +67,35 @@ def _run(names, out_dir, list_only, as_json):
     if out.exists() and not out.is_dir():
         raise Fail(f"--out {out_dir}: exists and is not a folder")
     out.mkdir(parents=True, exist_ok=True)
+    import os
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
     from tqdm import tqdm
 
-    made = {}
     chosen = list(names) or list(known)
-    bar = tqdm(chosen, desc="figures", unit="fig", file=sys.stderr, disable=not sys.stderr.isatty())
-    for name in bar:
-        bar.set_postfix_str(name)
-        made[name] = figures.load(name).make(out_dir)
-        if not as_json:
-            bar.write(f"{name}: {', '.join(made[name]['files'])}", file=sys.stdout)
+    order = sorted(chosen, key=lambda n: -figures.COST.get(n, 1.0))
+    workers = min(len(order), int(jobs or os.cpu_count() or 1))
+    made = {}
+    weights = {n: figures.COST.get(n, 1.0) for n in order}
+    bar = tqdm(
+        total=sum(weights.values()),
+        desc="figures",
+        unit="",
+        file=sys.stderr,
+        disable=not sys.stderr.isatty(),
+        bar_format="{l_bar}{bar}| {postfix}",
+    )
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = {pool.submit(_make, name, out_dir): name for name in order}
+        for future in as_completed(futures):
+            name = futures[future]
+            made[name], seconds = future.result()
+            made[name]["seconds"] = seconds
+            bar.update(weights[name])
+            bar.set_postfix_str(f"{len(made)}/{len(order)} done, last {name}")
+            if not as_json:
+                bar.write(f"{name}: {', '.join(made[name]['files'])}", file=sys.stdout)
+    bar.close()
+    made = {name: made[name] for name in chosen}
     if as_json:
         click.echo(dumps(plain(made)))

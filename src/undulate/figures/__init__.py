@@ -10,6 +10,18 @@ from __future__ import annotations
 import importlib
 import pkgutil
 
+#: Cost of each figure (seconds, measured by ``undulate reproduce --json`` on a 2-core
+#: machine): the job starts the expensive ones first and weights the progress bar by them.
+COST = {
+    "k-estimation": 156.0,
+    "gait": 44.0,
+    "tumble-detector": 17.0,
+    "niebur-erdos": 12.0,
+    "run-and-tumble": 8.4,
+    "gray-hancock": 4.3,
+    "geometric-phase": 2.3,
+}
+
 
 def available() -> dict:
     """Figure modules by name (module name with underscores as dashes), not imported."""
