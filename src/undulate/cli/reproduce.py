@@ -85,16 +85,27 @@ def _run(names, out_dir, list_only, as_json, jobs=None):
         disable=not sys.stderr.isatty(),
         bar_format="{l_bar}{bar}| {postfix}",
     )
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = {pool.submit(_make, name, out_dir): name for name in order}
-        for future in as_completed(futures):
-            name = futures[future]
-            made[name], seconds = future.result()
-            made[name]["seconds"] = seconds
-            bar.update(weights[name])
-            bar.set_postfix_str(f"{len(made)}/{len(order)} done, last {name}")
-            if not as_json:
-                bar.write(f"{name}: {', '.join(made[name]['files'])}", file=sys.stdout)
+
+    def finished(name, result):
+        made[name], seconds = result
+        made[name]["seconds"] = seconds
+        bar.update(weights[name])
+        bar.set_postfix_str(f"{len(made)}/{len(order)} done, last {name}")
+        if not as_json:
+            bar.write(f"{name}: {', '.join(made[name]['files'])}", file=sys.stdout)
+
+    if workers == 1:
+        for name in order:
+            finished(name, _make(name, out_dir))
+    else:
+        import multiprocessing
+
+        # spawn, not fork: the parent may hold compiled-code and network threads
+        context = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+            futures = {pool.submit(_make, name, out_dir): name for name in order}
+            for future in as_completed(futures):
+                finished(futures[future], future.result())
     bar.close()
     made = {name: made[name] for name in chosen}
     if as_json:
