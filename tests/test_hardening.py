@@ -545,3 +545,10 @@ def test_written_datasets_follow_cf_with_parseable_units(tmp_path, kind, crawl_n
             ureg.Unit(var.attrs["units"])  # raises on a unit pint cannot parse
         for dim in ds.dims:
             assert dim in ds.coords, dim
+
+
+def test_an_astronomical_cycle_count_is_refused_not_an_internal_error():
+    """Found by the option fuzz: cycles x frames overflowed to inf inside round()."""
+    result = run("simulate", "sinusoid", "--cycles", "8.98846567431158e+305", "--json")
+    one_line_error(result)
+    assert "frames" in result.output

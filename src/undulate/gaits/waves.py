@@ -65,7 +65,13 @@ class Gait:
                 f"need finite cycles > 0 and frames_per_cycle >= 1, got {cycles!r}, "
                 f"{frames_per_cycle!r}"
             )
-        frames = round(cycles * frames_per_cycle)
+        product = float(cycles) * float(frames_per_cycle)
+        if not product < 1e12:  # also catches an overflow to inf
+            raise ParameterError(
+                f"{cycles!r} cycles of {frames_per_cycle!r} frames is {product:.3g} frames; "
+                "far more than any simulation can hold"
+            )
+        frames = round(product)
         if frames < 1:
             raise ParameterError("need at least one step: increase cycles or frames_per_cycle")
         # a simulation keeps about a dozen (frames, points, 2) float arrays
