@@ -66,7 +66,7 @@ class Gait:
                 f"{frames_per_cycle!r}"
             )
         product = float(cycles) * float(frames_per_cycle)
-        if not product < 1e12:  # also catches an overflow to inf
+        if not product < 1e18:  # beyond this (or inf) even the frame count overflows
             raise ParameterError(
                 f"{cycles!r} cycles of {frames_per_cycle!r} frames is {product:.3g} frames; "
                 "far more than any simulation can hold"
