@@ -291,9 +291,7 @@ def test_any_option_value_is_accepted_or_refused_in_one_line(option, value):
 
     if value.startswith("-"):
         value = " " + value
-    result = _cli(
-        "--model", "axial" if option != "--elements" else "elements", option, value, "--json"
-    )
+    result = _cli("--model", "axial", option, value, "--json")
     if result.exit_code == 0:
         summary = json.loads(result.output)
         assert all(not (isinstance(v, float) and math.isnan(v)) for v in summary.values())
@@ -339,3 +337,9 @@ def test_rotational_diffusion_of_a_sphere_and_of_the_whole_cell():
     e_coli = rotational_diffusion(Bacterium(), 298.15, n_elements=500, phases=4)
     assert e_coli["with_flagellum"] < e_coli["body_only"]  # the helix adds rotational drag
     assert 0.005 < e_coli["with_flagellum"] < 0.06  # below the measured 0.057-0.06 rad^2/s
+
+
+def test_element_and_phase_counts_are_bounded():
+    assert _cli("--elements", 7).exit_code == 2
+    assert _cli("--elements", 10**6 + 1).exit_code == 2
+    assert _cli("--phases", 0).exit_code == 2

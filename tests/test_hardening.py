@@ -437,25 +437,32 @@ def test_malformed_files_give_one_line_and_no_output(tmp_path, content, suffix, 
     assert not out.exists()
 
 
+#: Option values for the fuzz: any text, specials, and numbers up to 1e4 in size (larger
+#: valid values are not malformed, only slow: a million frames takes its time).
+_OPTION_VALUES = st.one_of(
+    st.text(max_size=8),
+    st.sampled_from(["nan", "inf", "-inf", "1e308", "-1e308", "1e400", "8.98846567431158e+305"]),
+    st.floats(min_value=-1e4, max_value=1e4).map(repr),
+    st.integers(min_value=-(10**4), max_value=10**4).map(str),
+)
+
+
 @settings(max_examples=60, deadline=None)
 @given(
     option=st.sampled_from(
         ["--K", "--cycles", "--frequency", "--length", "--frames-per-cycle", "--points"]
     ),
-    value=st.one_of(st.text(max_size=8), st.floats().map(repr), st.integers().map(str)),
+    value=_OPTION_VALUES,
 )
 def test_any_option_value_is_accepted_or_refused_in_one_line(option, value):
     if value.startswith("-"):
         value = " " + value  # keep click from reading it as an option name
-    result = run(
-        "simulate",
-        "sinusoid",
-        option,
-        value,
-        "--cycles" if option != "--cycles" else "--points",
-        "0.1" if option != "--cycles" else "9",
-        "--json",
+    rest = (
+        ["--frames-per-cycle", "8", "--points", "9"]
+        if option == "--cycles"
+        else ["--cycles", "0.1"]
     )
+    result = run("simulate", "sinusoid", option, value, *rest, "--json")
     if result.exit_code == 0:
         summary = json.loads(result.output)
         assert all(not (isinstance(v, float) and math.isnan(v)) for v in summary.values())
