@@ -48,7 +48,8 @@ def test_geometric_phase_figure(tmp_path):
     assert diff[-1] < diff[0] / 500
 
 
-def test_minimum_dissipation_figure(tmp_path, data_dir):
+def test_minimum_dissipation_figure(tmp_path, data_dir, monkeypatch):
+    monkeypatch.setenv("UNDULATE_DATA", str(data_dir))
     summary = load("minimum-dissipation").make(tmp_path, points=31)
     bodies = [v for v in summary.values() if isinstance(v, dict)]
     assert len(bodies) == 3  # the recorded worm is included when the data are there

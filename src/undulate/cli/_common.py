@@ -156,6 +156,14 @@ def refuse_inapplicable(ctx: click.Context, allowed: set, context: str) -> None:
         )
 
 
+def check_drag_options(ctx: click.Context, o: dict) -> None:
+    """--c-par and --c-perp go together, and replace --drag (a named coefficient set)."""
+    if (o["c_par"] is None) != (o["c_perp"] is None):
+        raise Fail("--c-par and --c-perp go together")
+    if o["c_par"] is not None and given(ctx, "drag"):
+        raise Fail("give --drag or --c-par/--c-perp, not both")
+
+
 def numbers(text: str | None, count: int, option: str) -> tuple[float, ...] | None:
     """Parse 'a,b,...' into ``count`` finite floats (None passes through)."""
     if text is None:

@@ -4,7 +4,16 @@ from __future__ import annotations
 
 import click
 
-from ._common import POSITIVE, Fail, Number, check_outputs, emit, given, run_guarded
+from ._common import (
+    POSITIVE,
+    Fail,
+    Number,
+    check_drag_options,
+    check_outputs,
+    emit,
+    given,
+    run_guarded,
+)
 
 
 @click.command("bacterium")
@@ -154,10 +163,7 @@ def _cell(ctx, o):
     from ..flagella.bacterium import Bacterium, CellBody
     from ..flagella.helix import Helix
 
-    if (o["c_par"] is None) != (o["c_perp"] is None):
-        raise Fail("--c-par and --c-perp go together")
-    if o["c_par"] is not None and given(ctx, "drag"):
-        raise Fail("give --drag or --c-par/--c-perp, not both")
+    check_drag_options(ctx, o)
     if o["body_radius"] is not None:
         if o["body_shape"] != "sphere":
             raise Fail("--body-radius applies to --body sphere (use --body-width)")

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import click
 
-from ._common import POSITIVE, Fail, Number, check_outputs, emit, given, run_guarded
+from ._common import (
+    POSITIVE,
+    Number,
+    check_drag_options,
+    check_outputs,
+    emit,
+    run_guarded,
+)
 
 
 @click.command("sperm")
@@ -115,10 +122,7 @@ def _run(ctx, o):
     from ..summary import SPERM_UNITS
 
     check_outputs(out=(o["out"], DATASET_FORMATS))
-    if (o["c_par"] is None) != (o["c_perp"] is None):
-        raise Fail("--c-par and --c-perp go together")
-    if o["c_par"] is not None and given(ctx, "drag"):
-        raise Fail("give --drag or --c-par/--c-perp, not both")
+    check_drag_options(ctx, o)
     beat = Beat(o["beat"], o["wavelength"], o["amplitude"], o["frequency"], o["tail_length"])
     sperm = Sperm(
         beat,

@@ -56,13 +56,10 @@ def save_table(out_dir, name: str, header: list[str], rows) -> str:
 
 
 def recordings_dir():
-    """The folder of real recordings (``$UNDULATE_DATA``, else ``../shared/data`` or
-    ``shared/data`` from the working directory), or None when there is none."""
+    """The folder of real recordings named by ``$UNDULATE_DATA``, or None when it is
+    unset or not a folder (the figure then says the recorded case was skipped). The
+    package looks nowhere else: no figure depends on the working directory."""
     import os
 
-    candidates = [os.environ.get("UNDULATE_DATA")] if os.environ.get("UNDULATE_DATA") else []
-    candidates += [Path.cwd().parent / "shared" / "data", Path.cwd() / "shared" / "data"]
-    for path in candidates:
-        if Path(path).is_dir():
-            return Path(path)
-    return None
+    path = os.environ.get("UNDULATE_DATA")
+    return Path(path) if path and Path(path).is_dir() else None

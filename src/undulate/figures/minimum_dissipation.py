@@ -6,8 +6,8 @@ rotation held at the solver's value; (C) the dissipation of trial rotations, the
 translation held. The swept minimum (+) and the solver's answer (x) coincide within one
 sweep step: the force-free motion minimises dissipation over rigid motions exactly, in
 every medium described by c_par, c_perp. Bodies: a sinusoid in an anomalous K < 1 gel, a
-realistic crawl on agar (K = 40), and shapes recorded from a real worm (when the shared
-recordings are available).
+realistic crawl on agar (K = 40), and shapes recorded from a real worm (when
+``$UNDULATE_DATA`` names a folder of recordings).
 """
 
 from __future__ import annotations
@@ -70,7 +70,7 @@ def make(out_dir, step: int = 10, points: int = 61) -> dict:
             "swept_minimum": land.swept_minimum.tolist(),
         }
     if len(cases) < 3:
-        summary["recorded"] = "skipped: shared recordings not found (set UNDULATE_DATA)"
+        summary["recorded"] = "skipped: no recordings folder (set UNDULATE_DATA)"
     paths = save_figure(fig, out_dir, "minimum_dissipation")
     header = [
         "body",
