@@ -122,6 +122,50 @@ def test_C3_drift_reverses_with_the_gradient_and_vanishes_without_gain():
     assert abs(none["drift_velocity"]) < 3 * none["drift_velocity_stderr"]
 
 
+def _absolute_response_density(tumble_time, cells=20_000, period=50 * UM, seed=3):
+    """Phase histogram (20 bins over the period) of cells with the non-adapting response
+    in ``c = cos(2 pi x / L)``, lambda = 2 - 1.5 c (1/s), against 1 + tau_t lambda; cells
+    start uniform and running; samples after 20 s (first density mode relaxes in ~3 s)."""
+    model = RunTumble(
+        speed=20e-6,
+        run_time=0.5,
+        tumble_time=tumble_time,
+        turn=TurnAngles.with_mean_cos(0.0),
+        rotational_diffusion=0.0,
+        gain=1.5,
+        kernel_time=0.0,
+        response="absolute",
+    )
+    rng = np.random.default_rng(seed)
+    start = np.zeros((cells, 3))
+    start[:, 0] = rng.uniform(0, period, cells)
+    ds = simulate_population(
+        model, cells, 60.0, field=Field.periodic(1.0, period), seed=seed, start=start
+    )
+    x = ds["position"].values[:, :, 0]
+    phase = (x[20:] % period) / period
+    counts = np.mean([np.histogram(p, bins=20, range=(0, 1))[0] for p in phase], axis=0)
+    centres = (np.arange(20) + 0.5) / 20
+    rate = 2.0 - 1.5 * np.cos(2 * np.pi * centres)
+    expected = theory.stationary_density_absolute(rate, tumble_time)
+    shift = x[-1] - start[:, 0]
+    return counts / counts.sum(), expected / expected.sum(), shift
+
+
+def test_C4_a_non_adapting_kernel_accumulates_cells_instead_of_drifting():
+    """The exact stationary density n ~ 1 + tau_t lambda(x) (a 3x modulation here), no
+    drift; with instantaneous tumbles the same response leaves the density uniform."""
+    measured, expected, shift = _absolute_response_density(tumble_time=1.0)
+    assert expected.max() / expected.min() > 2.9
+    np.testing.assert_allclose(measured, expected, rtol=0.04)
+    assert abs(shift.mean()) < 3 * shift.std(ddof=1) / np.sqrt(len(shift))
+    uniform, flat, _ = _absolute_response_density(tumble_time=0.0, cells=10_000)
+    np.testing.assert_allclose(flat, 1 / 20)
+    np.testing.assert_allclose(uniform, flat, rtol=0.06)
+    with pytest.raises(ParameterError, match="response"):
+        RunTumble(response="adaptive")
+
+
 def test_a_python_function_field_gives_the_compiled_linear_field():
     """Any user concentration function (evaluated in Python, one step at a time) and the
     compiled linear gradient give the same population for the same seed."""
@@ -344,3 +388,34 @@ def test_motility_commands_refuse_bad_input_in_one_line(args, match):
     assert result.exit_code == 2
     lines = [line for line in result.output.splitlines() if line.strip()]
     assert len(lines) == 1 and match in lines[0], result.output
+
+
+def test_real_worm_centroid_tracks_read_and_analysed(data_dir, tmp_path):
+    """Stephens et al. (2011) foraging N2 centroids, 12 worms x 33600 frames at 16 Hz
+    whose values change every second frame: the held frames are found (half of them),
+    the planar tracks are analysed in 2D, every worm is used, and the MSD shows what
+    real foraging does: ballistic (slope 2) at short lags, bending over by a minute."""
+    from undulate.motility.tracks import split, time_averaged_msd
+
+    path = data_dir / "stephens_foraging_centroids" / "worm_centroids.h5"
+    tracks = read_tracks(path, units="mm", frame_rate=16)
+    assert len(tracks) == 12 and tracks[0].xyz.shape == (33600, 3)
+    settings = DetectorSettings(min_speed=1e-5)
+    summary = analyse_tracks(tracks, settings)
+    assert summary["tracks_used"] == 12 and summary["dimensions"] == 2
+    assert 0.45 < summary["held_frames_dropped"] / (12 * 33600) < 0.55
+    assert summary["frame_interval"] == pytest.approx(1 / 8)
+    assert 50e-6 < summary["mean_speed"] < 400e-6  # crawling, m/s
+    pieces = [p for track in tracks for p in split(track, settings)[0]]
+    lags = np.array([2, 4, 256, 512])  # frames of 1/8 s
+    msd = time_averaged_msd(pieces, lags)
+    slopes = np.diff(np.log(msd))[[0, 2]] / np.log(2)
+    assert slopes[0] > 1.9 and slopes[1] < 1.6
+    import h5py
+
+    bad = tmp_path / "two.h5"
+    with h5py.File(bad, "w") as f:
+        f["a"] = np.zeros((2, 10, 3))
+        f["b"] = np.zeros((2, 10, 2))
+    with pytest.raises(FormatError, match="one centroid array"):
+        read_tracks(bad, frame_rate=10)

@@ -379,6 +379,8 @@ TRACKS_UNITS = {
     "mean_cos_tumble_angle": "1",
     "effective_diffusivity": "m2 s-1",
     "frame_interval": "s",
+    "dimensions": "1",
+    "held_frames_dropped": "1",
     "detector.speed_drop": "1",
     "detector.turn_threshold": "1",
     "detector.min_duration": "s",

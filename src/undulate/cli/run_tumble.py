@@ -85,6 +85,14 @@ from ._common import (
     help="Time constant of the kernel's filters, s.",
 )
 @click.option(
+    "--response",
+    type=click.Choice(["adapting", "absolute"]),
+    default="adapting",
+    show_default=True,
+    help="adapting: the two-lobe kernel (drifts up a gradient); absolute: the "
+    "non-adapting one-lobe kernel (accumulates, no steady drift).",
+)
+@click.option(
     "--seed", type=Number(low=0, high=2**32 - 1, integer=True), default=0, show_default=True
 )
 @click.option("--out", type=click.Path(dir_okay=True), help="Write positions (.nc or .zarr).")
@@ -142,6 +150,7 @@ def _run(ctx, o):
         o["rotational_diffusion"],
         o["kernel_gain"],
         o["kernel_time"],
+        o["response"],
     )
     field = Field.linear(o["gradient"]) if o["gradient"] else None
     duration = o["duration"]

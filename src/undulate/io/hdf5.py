@@ -59,7 +59,9 @@ def read_hdf5(path, *, worm_id: str | None = None, pixel_size: float | None = No
         centroids = [k for k, v in f.items() if getattr(v, "ndim", 0) >= 2 and v.shape[-1] == 2]
         if centroids:
             raise FormatError(
-                path, f"dataset(s) {centroids} hold centroids only (last axis x, y): no skeletons"
+                path,
+                f"dataset(s) {centroids} hold centroids only (last axis x, y): no skeletons;"
+                " read them as tracks (undulate tracks FILE)",
             )
         raise FormatError(path, f"no skeleton dataset found (top level: {sorted(f.keys())})")
 

@@ -4,6 +4,9 @@
   ``t``; one row per position; empty cells or ``nan`` for missing positions.
 - **NPZ**: arrays ``id``, ``x``, ``y``, ``z`` (and ``t``) of equal length, optionally a
   string ``units`` for the lengths.
+- **HDF5** (``.h5``, ``.hdf5``): a centroid array ``(tracks, frames, 2 or 3)`` (the
+  one such dataset in the file, e.g. ``X_cm`` of Stephens et al. 2011), optional
+  ``t`` ``(frames,)`` and a ``units`` attribute on the array; planar tracks get z = 0.
 - **JSON**: a list of ``{"id": ..., "t": [...], "x": [...], "y": [...], "z": [...]}``
   (``null`` for a missing position), or an object ``{"units": {...}, "tracks": [...]}``
   whose units block names the length and time units.
@@ -33,7 +36,7 @@ from .recording import (
     time_scale,
 )
 
-TRACK_FORMATS = {".csv": "csv", ".npz": "npz", ".json": "json"}
+TRACK_FORMATS = {".csv": "csv", ".npz": "npz", ".json": "json", ".h5": "hdf5", ".hdf5": "hdf5"}
 
 
 @dataclass(frozen=True)
@@ -57,8 +60,8 @@ def read_tracks(path, units: str = "m", frame_rate: float | None = None) -> list
         raise FormatError(path, f"unknown track format; use one of {sorted(TRACK_FORMATS)}")
     if frame_rate is not None and not (np.isfinite(frame_rate) and frame_rate > 0):
         raise ParameterError(f"--frame-rate must be finite and > 0, got {frame_rate!r}")
-    require_regular_file(path, MAX_TEXT_BYTES if kind != "npz" else None)
-    reader = {"csv": _read_csv, "npz": _read_npz, "json": _read_json}[kind]
+    require_regular_file(path, MAX_TEXT_BYTES if kind in ("csv", "json") else None)
+    reader = {"csv": _read_csv, "npz": _read_npz, "json": _read_json, "hdf5": _read_hdf5}[kind]
     columns, file_units = reader(path)
     length_unit = file_units.get("length", units)
     scale = length_scale(length_unit, path, what="coordinates")
@@ -137,6 +140,42 @@ def _read_npz(path: Path):
                 raise FormatError(path, f"array {c} has shape {fields[c].shape}, id has ({n},)")
             columns[c] = fields[c].astype(float)
     units = {"length": str(fields["units"])} if "units" in fields else {}
+    return columns, units
+
+
+def _read_hdf5(path: Path):
+    import h5py
+
+    try:
+        f = h5py.File(path, "r")
+    except OSError as exc:
+        raise FormatError(path, f"not a readable HDF5 file ({exc})") from None
+    with f:
+        arrays = [
+            k
+            for k, v in f.items()
+            if isinstance(v, h5py.Dataset) and v.ndim == 3 and v.shape[-1] in (2, 3)
+        ]
+        if len(arrays) != 1:
+            found = arrays or sorted(f.keys())
+            raise FormatError(
+                path, f"expected one centroid array (tracks, frames, 2 or 3); found {found}"
+            )
+        data = f[arrays[0]]
+        require_array_size(path, data.shape, arrays[0])
+        xyz = np.asarray(data, dtype=float)
+        require_real(xyz, path, arrays[0])
+        units = {"length": str(data.attrs["units"])} if "units" in data.attrs else {}
+        times = np.asarray(f["t"], dtype=float) if "t" in f else None
+    tracks, frames, dims = xyz.shape
+    if dims == 2:
+        xyz = np.concatenate([xyz, np.zeros((tracks, frames, 1))], axis=-1)
+    columns = {c: xyz[..., i].ravel() for i, c in enumerate("xyz")}
+    columns["id"] = np.repeat(np.arange(tracks).astype(str), frames).astype(object)
+    if times is not None:
+        if times.shape != (frames,):
+            raise FormatError(path, f"t has shape {times.shape}; the tracks have {frames} frames")
+        columns["t"] = np.tile(times, tracks)
     return columns, units
 
 

@@ -12,7 +12,8 @@ population whatever the number of threads. Per step of length dt a cell
   gain (m_2 - m_3)`` (clamped at zero), where ``m_1, m_2, m_3`` filter the concentration
   it senses through three first-order stages of time constant tau (the adapting
   two-lobe kernel: ``K(s) = gain (g_2 - g_3)(s)``, with g_n the n-stage impulse
-  response);
+  response), or, for the non-adapting response (``RESPONSE_ABSOLUTE``), ``lambda =
+  lambda_0 - gain m_1`` (``K = gain g_1``, whose integral is ``gain``, not zero);
 - tumbles for an exponential time of mean tau_t (none when tau_t = 0), not moving, and
   leaves it in a new direction at a turn angle drawn from the turn-angle table (inverse
   CDF), with a uniform azimuth.
@@ -30,7 +31,10 @@ N_STATE = 10
 
 #: Concentration fields (FIELD_GIVEN: one value per cell in ``field_params``, for a
 #: single step: how a user's Python function is applied).
-FIELD_NONE, FIELD_LINEAR, FIELD_POINT, FIELD_GIVEN = 0, 1, 2, 3
+FIELD_NONE, FIELD_LINEAR, FIELD_POINT, FIELD_GIVEN, FIELD_PERIODIC = 0, 1, 2, 3, 4
+
+#: Responses: the adapting two-lobe kernel, or the non-adapting one-lobe kernel.
+RESPONSE_ADAPTING, RESPONSE_ABSOLUTE = 0, 1
 
 #: Per-cell counters.
 C_TUMBLES, C_RUN_TIME, C_TUMBLE_TIME, C_CLAMPED = 0, 1, 2, 3
@@ -108,10 +112,13 @@ def _turn(e, cos_angle, state):
 
 @njit(cache=True, inline="always")
 def _concentration(field, params, x, y, z):
-    """Concentration at (x, y, z): linear ``c0 + g x`` (params g, c0) or a point source
-    ``q / (4 pi r)`` at (px, py, pz) with strength q (params q, px, py, pz)."""
+    """Concentration at (x, y, z): linear ``c0 + g x`` (params g, c0), a point source
+    ``q / (4 pi r)`` at (px, py, pz) with strength q (params q, px, py, pz), or periodic
+    ``c0 + A cos(2 pi x / L)`` (params A, L, c0)."""
     if field == FIELD_LINEAR:
         return params[1] + params[0] * x
+    if field == FIELD_PERIODIC:
+        return params[2] + params[0] * np.cos(2.0 * np.pi * x / params[1])
     if field == FIELD_POINT:
         r = np.sqrt((x - params[1]) ** 2 + (y - params[2]) ** 2 + (z - params[3]) ** 2)
         return params[0] / (4.0 * np.pi * max(r, 1e-12))
@@ -142,6 +149,7 @@ def advance(
     kappa_r,
     gain,
     tau,
+    response,
     turn_table,
     field,
     field_params,
@@ -182,7 +190,10 @@ def advance(
                 if kappa_r > 0:
                     rng, cos_angle = _vmf_cosine(rng, kappa_r)
                     rng = _turn(e, cos_angle, rng)
-                rate = base_rate - gain * (s[S_M + 1] - s[S_M + 2])
+                if response == RESPONSE_ABSOLUTE:
+                    rate = base_rate - gain * s[S_M]
+                else:
+                    rate = base_rate - gain * (s[S_M + 1] - s[S_M + 2])
                 if rate < 0:
                     rate = 0.0
                     counters[cell, C_CLAMPED] += 1

@@ -25,6 +25,12 @@ BERG_BROWN_ANGLE = (68.0, 36.0)
 _BERG_BROWN_NORMAL = (62.687803691, 41.411371050)
 TABLE_SIZE = 4097
 
+#: Chemotactic responses. ``adapting``: ``lambda = lambda_0 - gain (m_2 - m_3)``, the
+#: two-lobe kernel whose integral is zero; ``absolute`` (non-adapting): ``lambda =
+#: lambda_0 - gain m_1``, one lobe of integral ``gain`` (``kernel_time`` 0: the rate
+#: follows the concentration at the cell without delay).
+RESPONSES = {"adapting": kernels.RESPONSE_ADAPTING, "absolute": kernels.RESPONSE_ABSOLUTE}
+
 
 @dataclass(frozen=True)
 class TurnAngles:
@@ -98,11 +104,17 @@ class RunTumble:
     rotational_diffusion: float = 0.06
     gain: float = 0.0  # kernel gain kappa: 1/s per unit concentration x s
     kernel_time: float = 0.5  # s
+    response: str = "adapting"  # or "absolute": the non-adapting one-lobe kernel
 
     def __post_init__(self):
         require_positive("speed", self.speed)
         require_positive("run_time", self.run_time)
-        require_positive("kernel_time", self.kernel_time)
+        if self.response not in RESPONSES:
+            raise ParameterError(
+                f"response must be one of {sorted(RESPONSES)}, got {self.response!r}"
+            )
+        if self.response == "adapting" or self.kernel_time != 0:
+            require_positive("kernel_time", self.kernel_time)
         for name in ("tumble_time", "rotational_diffusion"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0):
@@ -123,8 +135,12 @@ class RunTumble:
 
     def theory(self, gradient: float = 0.0) -> dict:
         """Closed forms for this model: effective diffusivity and (with tumbles made
-        instantaneous, as the formula assumes) drift velocity up ``gradient``."""
+        instantaneous, as the formula assumes) drift velocity up ``gradient`` (none for
+        the non-adapting response, which has no steady drift: see
+        :func:`undulate.motility.theory.stationary_density_absolute`)."""
         alpha = self.turn.mean_cos
+        if self.response == "absolute":
+            gradient = 0.0
         return {
             "effective_diffusivity": float(
                 theory.effective_diffusivity(
@@ -149,7 +165,8 @@ class RunTumble:
 @dataclass(frozen=True)
 class Field:
     """A concentration field: ``linear`` ``c = c0 + g x`` (params g, c0), ``point``
-    ``q / (4 pi r)`` around (x, y, z) (params q, x, y, z), ``none``, or ``function``: any
+    ``q / (4 pi r)`` around (x, y, z) (params q, x, y, z), ``periodic`` ``c0 + A cos(2 pi
+    x / L)`` (params A, L, c0), ``none``, or ``function``: any
     Python callable of positions ``(cells, 3)`` returning ``(cells,)`` (run one step at
     a time: slower)."""
 
@@ -165,11 +182,17 @@ class Field:
     def point(cls, strength: float, where=(0.0, 0.0, 0.0)) -> Field:
         return cls("point", (float(strength), *map(float, where)))
 
+    @classmethod
+    def periodic(cls, amplitude: float, period: float, offset: float = 0.0) -> Field:
+        require_positive("period", period)
+        return cls("periodic", (float(amplitude), float(period), float(offset)))
+
     def code(self) -> int:
         return {
             "none": kernels.FIELD_NONE,
             "linear": kernels.FIELD_LINEAR,
             "point": kernels.FIELD_POINT,
+            "periodic": kernels.FIELD_PERIODIC,
             "function": kernels.FIELD_GIVEN,
         }[self.kind]
 
@@ -178,6 +201,9 @@ class Field:
         x = positions
         if self.kind == "linear":
             return self.params[1] + self.params[0] * x[:, 0]
+        if self.kind == "periodic":
+            amplitude, period, offset = self.params
+            return offset + amplitude * np.cos(2 * np.pi * x[:, 0] / period)
         if self.kind == "point":
             r = np.linalg.norm(x - np.array(self.params[1:]), axis=1)
             return self.params[0] / (4 * np.pi * np.maximum(r, 1e-12))
@@ -189,6 +215,18 @@ class Field:
                 )
             return c
         return np.zeros(len(x))
+
+
+def _start_positions(start, cells: int) -> np.ndarray:
+    """The cells' starting positions: the origin, or ``start`` checked (m)."""
+    if start is None:
+        return np.zeros((cells, 3))
+    start = np.asarray(start, dtype=float)
+    if start.shape != (cells, 3) or not np.all(np.isfinite(start)):
+        raise ParameterError(
+            f"start must hold {cells} finite positions (cells, 3) in m, got shape {start.shape}"
+        )
+    return start
 
 
 def _vmf_kappa(mean_cos: float) -> float:
@@ -213,9 +251,11 @@ def simulate_population(
     sample_interval: float = 1.0,
     record_tumbling: bool = False,
     progress: bool = False,
+    start=None,
 ):
-    """Simulate ``cells`` cells from the origin, isotropic directions, adapted to the
-    concentration there, for ``duration`` s at step ``dt``. Returns an ``xarray.Dataset``:
+    """Simulate ``cells`` cells from the origin (or from ``start``, positions ``(cells,
+    3)`` m), running in isotropic directions, adapted to the concentration there, for
+    ``duration`` s at step ``dt``. Returns an ``xarray.Dataset``:
     ``position`` ``(time, cell, space)`` every ``sample_interval`` s (and ``tumbling``
     when asked), per-cell ``tumbles``, ``run_time`` and ``tumble_time`` totals, and the
     model in the attributes. Same seed, same result, whatever the number of threads."""
@@ -228,7 +268,7 @@ def simulate_population(
         raise ParameterError(f"cells must be 1 to 1e7, got {cells}")
     require_positive("duration", duration)
     require_positive("dt", dt)
-    if dt > 0.1 * min(model.run_time, model.tumble_time or np.inf, model.kernel_time):
+    if dt > 0.1 * min(model.run_time, model.tumble_time or np.inf, model.kernel_time or np.inf):
         raise ParameterError(
             f"dt = {dt:g} s is not small against the run, tumble and kernel "
             "times (at most a tenth of each)"
@@ -237,9 +277,10 @@ def simulate_population(
     every = max(1, round(sample_interval / dt))
     rng = np.random.default_rng(seed)
     state = np.zeros((n, kernels.N_STATE))
+    state[:, :3] = _start_positions(start, n)
     e = rng.normal(size=(n, 3))
     state[:, kernels.S_E : kernels.S_E + 3] = e / np.linalg.norm(e, axis=1, keepdims=True)
-    c0 = field.values(np.zeros((n, 3)))
+    c0 = field.values(state[:, :3])
     for i in range(3):
         state[:, kernels.S_M + i] = c0
     streams = kernels.seed_states(int(rng.integers(2**63)), n)
@@ -260,6 +301,7 @@ def simulate_population(
         kappa_r,
         model.gain,
         model.kernel_time,
+        RESPONSES[model.response],
         table,
     )
     chunk = every * max(1, round(1.0 / (dt * every)))  # about 1 s of simulated time
@@ -307,6 +349,7 @@ def simulate_population(
             "rotational_diffusion": model.rotational_diffusion,
             "gain": model.gain,
             "kernel_time": model.kernel_time,
+            "response": model.response,
             "field": field.kind,
             "field_params": list(field.params),
             "dt": dt,

@@ -79,3 +79,20 @@ def schnitzer_drift(speed, rate_up, rate_down):
     """1D run-and-tumble drift with direction-dependent tumble rates (Schnitzer 1993):
     ``V = v (lambda_- - lambda_+) / (lambda_- + lambda_+)`` (m/s)."""
     return speed * (rate_down - rate_up) / (rate_down + rate_up)
+
+
+def stationary_density_absolute(rate, tumble_time):
+    """Relative stationary density of cells whose tumble rate ``lambda(x)`` (1/s) follows
+    the local concentration without adaptation or delay:
+
+        n(x) / n_run = 1 + tau_t lambda(x).
+
+    Derivation: a uniform, isotropic density of running cells solves the stationary
+    kinetic equation whatever lambda(x), because every term that moves or turns cells
+    (transport, any rotation-invariant turn-angle law, rotational diffusion) leaves an
+    isotropic uniform density unchanged and tumbling cells restart where they stopped;
+    the cells tumbling at x are then ``lambda(x) tau_t`` times the running ones. The
+    population accumulates where it tumbles often (by the tumble time alone: with
+    instantaneous tumbles the density stays uniform) and has no steady drift, unlike
+    the adapting response, which climbs a gradient at a steady speed."""
+    return 1.0 + tumble_time * np.asarray(rate, dtype=float)

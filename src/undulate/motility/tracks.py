@@ -71,15 +71,21 @@ class Piece:
     tumbles: list = None  # (first frame, stop frame) of each tumble
     angles: list = None  # rad
     runs: list = None  # (duration s, censored)
+    held_frames: int = 0  # held frames dropped from the track (counted on its first piece)
 
 
 def split(track: Track, settings: DetectorSettings):
-    """Gap-free pieces of a track and the reasons pieces were rejected."""
+    """Gap-free pieces of a track and the reasons pieces were rejected (held frames
+    dropped: :func:`drop_held_frames`; their number is ``Piece.held_frames``)."""
     t, xyz = np.asarray(track.t, float), np.asarray(track.xyz, float)
     if len(t) < 2:
         return [], ["one point"]
     if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
         return [], ["non-increasing time"]
+    track, held = drop_held_frames(track)
+    t, xyz = track.t, track.xyz
+    if len(t) < 2:
+        return [], ["one point"]
     ok = np.all(np.isfinite(xyz), axis=1)
     dt = np.diff(t)
     step = np.median(dt)
@@ -92,6 +98,8 @@ def split(track: Track, settings: DetectorSettings):
         pieces.append(Piece(track.id, t[start:stop], xyz[start:stop]))
     if not pieces and not reasons:
         reasons.append("no valid positions")
+    if pieces:
+        pieces[0].held_frames = held
     return pieces, reasons
 
 
@@ -225,6 +233,21 @@ def censored_exponential_mean(durations, censored) -> tuple[float, tuple]:
     )
 
 
+def drop_held_frames(track: Track) -> tuple[Track, int]:
+    """The track without its held frames, and how many there were: a frame whose
+    position repeats the previous one bit for bit is a repeated sample (a tracker
+    writing at twice its update rate, as in Stephens et al. 2011's 16 Hz centroids that
+    change every second frame), not a cell at rest, whose measured position always
+    carries localisation noise."""
+    xyz = np.asarray(track.xyz, float)
+    held = np.zeros(len(xyz), dtype=bool)
+    held[1:] = np.all(xyz[1:] == xyz[:-1], axis=1) & np.all(np.isfinite(xyz[1:]), axis=1)
+    if not held.any():
+        return track, 0
+    keep = ~held
+    return Track(track.id, np.asarray(track.t)[keep], xyz[keep], track.source), int(held.sum())
+
+
 def analyse_tracks(tracks, settings: DetectorSettings | None = None) -> dict:
     """Per-track detection pooled into the statistics of the ``tracks`` command."""
     settings = settings or DetectorSettings()
@@ -295,7 +318,9 @@ def _pooled(pieces, rejected, settings) -> dict:
         "mean_tumble_angle": float(np.degrees(angles.mean())) if angles.size else None,
         "mean_cos_tumble_angle": float(np.cos(angles).mean()) if angles.size else None,
         "effective_diffusivity": _msd_diffusivity(pieces),
+        "dimensions": spatial_dimensions(pieces),
         "frame_interval": dt,
+        "held_frames_dropped": sum(p.held_frames for p in pieces),
         "detector": asdict(settings),
     }
 
@@ -308,24 +333,37 @@ def _run_frames(piece: Piece) -> np.ndarray:
     return piece.speed[keep]
 
 
-def _msd_diffusivity(pieces) -> float | None:
-    """D_eff (m^2/s) from the time-averaged MSD pooled over pieces, slope over lags from
-    a third to two thirds of the median piece duration."""
-    durations = np.array([p.t[-1] - p.t[0] for p in pieces])
-    dt = float(np.median([np.median(np.diff(p.t)) for p in pieces]))
-    lags = np.arange(
-        max(1, round(durations.min() / (3 * dt))), max(2, round(2 * durations.min() / (3 * dt))) + 1
-    )
-    if len(lags) < 2:
-        return None
-    msd = np.zeros(len(lags))
+def spatial_dimensions(pieces) -> int:
+    """2 for planar tracks (z constant in every piece), else 3."""
+    return 2 if all(np.ptp(p.xyz[:, 2]) == 0 for p in pieces) else 3
+
+
+def time_averaged_msd(pieces, lags) -> np.ndarray:
+    """Mean-square displacement (m^2) at ``lags`` (frames), time-averaged within each
+    piece and pooled over the pieces longer than the lag (NaN where none is)."""
+    msd = np.full(len(lags), np.nan)
     for i, lag in enumerate(lags):
         values = [
             np.sum((p.xyz[lag:] - p.xyz[:-lag]) ** 2, axis=1) for p in pieces if len(p.t) > lag
         ]
-        msd[i] = np.mean(np.concatenate(values))
+        if values:
+            msd[i] = np.mean(np.concatenate(values))
+    return msd
+
+
+def _msd_diffusivity(pieces) -> float | None:
+    """D_eff (m^2/s) from the slope of the time-averaged MSD over 2d (d = 2 for planar
+    tracks, 3 otherwise), at lags from a third to two thirds of the median piece
+    duration (pieces shorter than a lag drop out of it)."""
+    durations = np.array([p.t[-1] - p.t[0] for p in pieces])
+    dt = float(np.median([np.median(np.diff(p.t)) for p in pieces]))
+    span = np.median(durations)
+    lags = np.arange(max(1, round(span / (3 * dt))), max(2, round(2 * span / (3 * dt))) + 1)
+    if len(lags) < 2:
+        return None
+    msd = time_averaged_msd(pieces, lags)
     slope = np.polyfit(lags * dt, msd, 1)[0]
-    return float(slope / 6)
+    return float(slope / (2 * spatial_dimensions(pieces)))
 
 
 def synthetic_tracks(
