@@ -212,3 +212,24 @@ def advance(
                     samples[sample, cell, 3] = s[S_TUMBLING]
                 sample += 1
         rngs[cell] = rng
+
+
+@njit(cache=True, parallel=True)
+def pooled_msd(xyz, offsets, lags):
+    """Time-averaged mean-square displacement at each lag (frames), pooled over the
+    tracks stored one after another in ``xyz`` (frames, 3), track k being rows
+    ``offsets[k]:offsets[k + 1]``; tracks no longer than a lag drop out of it (NaN
+    where none is longer)."""
+    out = np.empty(lags.shape[0])
+    for i in prange(lags.shape[0]):
+        lag = lags[i]
+        total, count = 0.0, 0
+        for k in range(offsets.shape[0] - 1):
+            for f in range(offsets[k], offsets[k + 1] - lag):
+                d0 = xyz[f + lag, 0] - xyz[f, 0]
+                d1 = xyz[f + lag, 1] - xyz[f, 1]
+                d2 = xyz[f + lag, 2] - xyz[f, 2]
+                total += d0 * d0 + d1 * d1 + d2 * d2
+                count += 1
+        out[i] = total / count if count else np.nan
+    return out

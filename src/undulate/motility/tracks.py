@@ -104,22 +104,17 @@ def split(track: Track, settings: DetectorSettings):
 
 
 def _good_runs(ok: np.ndarray, breaks: np.ndarray):
-    """(start, stop) of runs of valid frames, also cut at ``breaks``."""
-    cut = np.zeros(len(ok), dtype=bool)
+    """(start, stop) of runs of valid frames, also cut at ``breaks``: a run starts at a
+    valid frame after an invalid one or at a break, and stops before the next invalid
+    frame or break."""
+    n = len(ok)
+    cut = np.zeros(n + 1, dtype=bool)
     cut[breaks] = True
-    runs, start = [], None
-    for k in range(len(ok)):
-        if ok[k] and start is not None and cut[k]:
-            runs.append((start, k))
-            start = k
-        elif ok[k] and start is None:
-            start = k
-        elif not ok[k] and start is not None:
-            runs.append((start, k))
-            start = None
-    if start is not None:
-        runs.append((start, len(ok)))
-    return runs
+    before = np.concatenate([[False], ok[:-1]])
+    starts = np.flatnonzero(ok & (~before | cut[:n]))
+    after = np.concatenate([ok[1:], [False]])
+    stops = np.flatnonzero(ok & (~after | cut[1:])) + 1
+    return [(int(a), int(b)) for a, b in zip(starts, stops, strict=True)]
 
 
 def _unit(v):
@@ -164,14 +159,10 @@ def _merged(candidate: np.ndarray) -> list:
     frames = np.flatnonzero(candidate)
     if frames.size == 0:
         return []
-    groups, start, last = [], frames[0], frames[0]
-    for f in frames[1:]:
-        if f - last > 2:
-            groups.append((int(start), int(last) + 1))
-            start = f
-        last = f
-    groups.append((int(start), int(last) + 1))
-    return groups
+    new_group = np.flatnonzero(np.diff(frames) > 2) + 1  # a gap of two frames or more
+    starts = frames[np.concatenate([[0], new_group])]
+    stops = frames[np.concatenate([new_group - 1, [frames.size - 1]])] + 1
+    return [(int(a), int(b)) for a, b in zip(starts, stops, strict=True)]
 
 
 def _isolated_angles(u: np.ndarray, tumbles: list, frames: int) -> list:
@@ -340,15 +331,13 @@ def spatial_dimensions(pieces) -> int:
 
 def time_averaged_msd(pieces, lags) -> np.ndarray:
     """Mean-square displacement (m^2) at ``lags`` (frames), time-averaged within each
-    piece and pooled over the pieces longer than the lag (NaN where none is)."""
-    msd = np.full(len(lags), np.nan)
-    for i, lag in enumerate(lags):
-        values = [
-            np.sum((p.xyz[lag:] - p.xyz[:-lag]) ** 2, axis=1) for p in pieces if len(p.t) > lag
-        ]
-        if values:
-            msd[i] = np.mean(np.concatenate(values))
-    return msd
+    piece and pooled over the pieces longer than the lag (NaN where none is);
+    compiled: :func:`undulate.motility.kernels.pooled_msd`."""
+    from .kernels import pooled_msd
+
+    xyz = np.ascontiguousarray(np.concatenate([p.xyz for p in pieces]), dtype=float)
+    offsets = np.concatenate([[0], np.cumsum([len(p.t) for p in pieces])]).astype(np.int64)
+    return pooled_msd(xyz, offsets, np.asarray(lags, dtype=np.int64))
 
 
 def _msd_diffusivity(pieces) -> float | None:
