@@ -45,12 +45,12 @@ def command(path, **o):
     centroid array (tracks, frames, 2 or 3), planar tracks analysed in 2D).
 
     Frames that repeat the previous position exactly are held samples and are dropped
-    (counted as held_frames_dropped). Tracks split at gaps (never bridged); pieces that are too short, have non-increasing
-    times or do not move are rejected and counted by reason. Per piece, a tumble is a
-    run of frames that turn sharply and slow down relative to that piece's own run
-    statistics; its angle is between the directions over three frames before and after.
-    The mean run time is a censored exponential fit corrected for tumbles too short to
-    span a frame.
+    (counted as held_frames_dropped). Tracks split at gaps (never bridged); pieces that
+    are too short, have non-increasing times or do not move are rejected and counted by
+    reason. Per piece, a tumble is a run of frames that turn sharply and slow down
+    relative to that piece's own run statistics; its angle is between the directions
+    over three frames before and after. The mean run time is a censored exponential fit
+    corrected for tumbles too short to span a frame.
 
     --json keys: tracks_used, tracks_rejected (reason: count), mean_speed (m/s),
     mean_run_time (s) and mean_run_time_ci95, mean_tumble_time (s), tumble_fraction,
