@@ -1,0 +1,26 @@
+"""Non-local Stokes hydrodynamics: mobility operators (local drag, slender-body theory,
+regularized Stokeslets), rigid-body resistance, free swimming and flow fields."""
+
+from .bodies import PROFILES, Filament, Surface
+from .models import (
+    MATCHED_BLOB,
+    Hydrodynamics,
+    LocalDrag,
+    RegularizedStokeslets,
+    SlenderBody,
+)
+from .solve import flow_velocity, resistance, swim_step
+
+__all__ = [
+    "MATCHED_BLOB",
+    "PROFILES",
+    "Filament",
+    "Hydrodynamics",
+    "LocalDrag",
+    "RegularizedStokeslets",
+    "SlenderBody",
+    "Surface",
+    "flow_velocity",
+    "resistance",
+    "swim_step",
+]

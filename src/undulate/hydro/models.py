@@ -1,0 +1,191 @@
+"""Hydrodynamic models as mobility operators: local resistive-force theory, Johnson's
+slender-body theory and regularized Stokeslets.
+
+Each model maps a body (:class:`~undulate.hydro.bodies.Filament` or
+:class:`~undulate.hydro.bodies.Surface`) to its dense mobility ``A`` ``(3N, 3N)``:
+``u_i = sum_j A_ij f_j``, ``f_j`` the force per unit weight that the fluid exerts on the
+body at node j, ``u_i`` the body's velocity there (m/s). The solvers of
+:mod:`undulate.hydro.solve` need nothing else, so a user model is any object with a
+``name`` and a ``mobility(body)`` method (:class:`Hydrodynamics`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from ..errors import InputError, ParameterError, require_positive
+from . import kernels
+from .bodies import Filament, FilamentNodes, Surface
+
+#: Smallest surface blob, in node spacings (below it the blobs do not overlap).
+MIN_SURFACE_BLOB = 0.2
+
+#: The blob size that matches slender-body theory for a filament of radius a,
+#: eps = sqrt(e) a (a line of blobs and Johnson's local term agree in both directions).
+MATCHED_BLOB = float(np.sqrt(np.e))
+
+
+@runtime_checkable
+class Hydrodynamics(Protocol):
+    """A hydrodynamic model: ``name`` (str) and ``mobility(body)``, returning the dense
+    ``(3N, 3N)`` array ``A`` with ``u = A f`` (m/s per N/m on a filament, per N/m^2 on a
+    surface). It must be negative definite in its symmetric part (the fluid does work
+    on a moving body: ``f . u < 0``)."""
+
+    name: str
+
+    def mobility(self, body) -> np.ndarray: ...
+
+
+@dataclass(frozen=True)
+class LocalDrag:
+    """Resistive-force theory: ``f = -[c_par t t + c_perp (I - t t)] u`` at each node,
+    a block-diagonal mobility (N s/m^2)."""
+
+    c_par: float
+    c_perp: float
+    name: str = "rft"
+
+    def __post_init__(self):
+        require_positive("c_par", self.c_par)
+        require_positive("c_perp", self.c_perp)
+
+    @classmethod
+    def slender_body_limit(cls, viscosity, length, radius) -> LocalDrag:
+        """The local part of slender-body theory for a spheroidal filament, ``L = 2
+        ln(length / radius)``: ``c_par = 4 pi mu / (L - 1)``, ``c_perp = 8 pi mu / (L +
+        1)`` (K = 2 (L - 1) / (L + 1))."""
+        L = 2 * np.log(require_positive("length", length) / require_positive("radius", radius))
+        if L <= 1:
+            raise ParameterError(f"length / radius = {length / radius:g} is not slender")
+        mu = require_positive("viscosity", viscosity)
+        return cls(4 * np.pi * mu / (L - 1), 8 * np.pi * mu / (L + 1))
+
+    def mobility(self, body) -> np.ndarray:
+        t = filament_nodes(body, self.name).tangents
+        n = len(t)
+        tt = t[:, :, None] * t[:, None, :]
+        blocks = -(tt / self.c_par + (np.eye(3) - tt) / self.c_perp)
+        A = np.zeros((n, 3, n, 3))
+        A[np.arange(n), :, np.arange(n), :] = blocks
+        return A.reshape(3 * n, 3 * n)
+
+
+@dataclass(frozen=True)
+class SlenderBody:
+    """Johnson's slender-body theory (Tornberg & Shelley's form), first-order
+    collocation at segment midpoints:
+
+        8 pi mu u(s) = -[L(s)(I + t t) + (I - 3 t t)] f(s)
+                       - int [(I + R R / R^2) / |R| f(s') - (I + t t) / |s - s'| f(s)] ds',
+
+    ``L(s) = ln((l^2 - 4 s^2) / a(s)^2)`` (s from the middle), ``2 ln(P / a)`` on a closed
+    loop of length P. Exact to O(a/l)^2 for a spheroidal radius profile (then L is
+    constant, as on a closed loop of uniform radius); with a radius that does not
+    vanish at the ends (L varies) and segments shorter than two radii, the discrete
+    operator loses positivity (Tornberg & Shelley 2004, sec. 3) and results jump with
+    the resolution: refused."""
+
+    viscosity: float
+    name: str = "sbt"
+
+    def __post_init__(self):
+        require_positive("viscosity", self.viscosity)
+
+    def mobility(self, body) -> np.ndarray:
+        body = filament_nodes(body, self.name)
+        s, h, a = body.arclength, body.weights, body.radius
+        length = body.length
+        if body.closed:
+            local = 2 * np.log(length / a)
+            subtracted = 2 * np.log(length / h)
+        else:
+            local = np.log(s * (length - s) * 4 / a**2)
+            subtracted = np.log(2 * (length - s) / h) + np.log(2 * s / h)
+            _require_stable(local, h, a)
+        A = np.empty((3 * len(s), 3 * len(s)))
+        kernels.slender_body_mobility(
+            body.nodes, body.tangents, s, h, local, subtracted, length if body.closed else 0.0, A
+        )
+        A /= 8 * np.pi * self.viscosity
+        return A
+
+
+@dataclass(frozen=True)
+class RegularizedStokeslets:
+    """The method of regularized Stokeslets (Cortez, Fauci & Medovikov 2005): each node
+    a blob ``15 eps^4 / (8 pi (r^2 + eps^2)^{7/2})`` of force, the exact Stokes flow of
+    the blobs. On a filament ``eps = blob_factor * a`` (default sqrt(e): the blob that
+    matches slender-body theory); on a surface the surface's own blob size."""
+
+    viscosity: float
+    blob_factor: float = MATCHED_BLOB
+    name: str = "stokeslets"
+
+    def __post_init__(self):
+        require_positive("viscosity", self.viscosity)
+        require_positive("blob_factor", self.blob_factor)
+
+    def blobs(self, body) -> np.ndarray:
+        """Blob size at each node (m), checked against the node spacing."""
+        if isinstance(body, Surface):
+            if body.blob < MIN_SURFACE_BLOB * body.spacing:
+                raise InputError(
+                    f"the blob ({body.blob:.3g} m) is below {MIN_SURFACE_BLOB:g} of the node "
+                    f"spacing ({body.spacing:.3g} m): the surface is under-resolved"
+                )
+            return np.full(len(body.weights), body.blob)
+        body = filament_nodes(body, self.name)
+        eps = self.blob_factor * body.radius
+        h = body.weights
+        coarse = np.flatnonzero(h > eps * (1 + 1e-9))
+        if coarse.size:
+            k = coarse[0]
+            raise InputError(
+                f"nodes coarser than the blob: segment {k} is {h[k]:.3g} m long, the blob "
+                f"there {eps[k]:.3g} m; use at least "
+                f"{int(np.ceil(len(eps) * np.max(h / eps)))} segments"
+            )
+        return eps
+
+    def mobility(self, body) -> np.ndarray:
+        eps = self.blobs(body)
+        if not isinstance(body, Surface):
+            body = filament_nodes(body, self.name)
+        x = np.ascontiguousarray(body.nodes, dtype=float)
+        A = np.empty((3 * len(x), 3 * len(x)))
+        kernels.stokeslet_mobility(x, np.ascontiguousarray(body.weights, float), eps, A)
+        A /= 8 * np.pi * self.viscosity
+        return A
+
+
+def filament_nodes(body, model: str) -> FilamentNodes:
+    """The force nodes of a filament body (refusing surfaces, which have no tangents)."""
+    if isinstance(body, Filament):
+        return body.discretised()
+    if isinstance(body, FilamentNodes):
+        return body
+    raise InputError(f"the {model} model needs a filament (a centreline with radii)")
+
+
+#: Shortest segment, in radii, for slender-body theory on a filament whose local
+#: logarithm L(s) varies (a blunt, e.g. uniform, radius at free ends).
+MIN_SEGMENT_RADII = 2.0
+
+
+def _require_stable(local: np.ndarray, h: np.ndarray, a: np.ndarray) -> None:
+    """Refuse the resolutions at which the SBT operator of a blunt filament is unstable."""
+    if np.ptp(local) <= 0.5:
+        return  # spheroidal: L constant, converges under refinement
+    ratio = h / a
+    k = int(np.argmin(ratio))
+    if ratio[k] < MIN_SEGMENT_RADII:
+        raise ParameterError(
+            f"slender-body theory is unstable here: segment {k} is {ratio[k]:.2g} radii long "
+            f"on a filament whose radius does not taper to its ends (needs >= "
+            f"{MIN_SEGMENT_RADII:g}); use --radius-profile spheroidal, fewer nodes, or "
+            "regularized Stokeslets"
+        )

@@ -1,0 +1,125 @@
+"""Rigid-body resistance, free swimming and flow fields for any hydrodynamic model.
+
+All three problems rest on the dense mobility ``A`` of :mod:`undulate.hydro.models`.
+
+- **Resistance** of a rigid body about a point ``c``: solve ``A f = U + Omega x (x_i -
+  c)`` for the six unit motions; ``(F, T) = -R (U, Omega)`` with ``F = sum w_i f_i``,
+  ``T = sum w_i (x_i - c) x f_i``.
+- **Free swimming** with prescribed shape change (velocities ``v_i`` in the body frame):
+  the single ``(3N + 6)`` system
+
+      sum_j A_ij f_j - U - Omega x (x_i - c) = v_i,
+      sum_j w_j f_j = 0,   sum_j w_j (x_j - c) x f_j = 0,
+
+  one dense LU per step (hydro spec section 1.3). For local drag its 6x6 Schur complement
+  is the planar solver's system, which the tests compare against.
+- **Flow**: the fluid velocity at any points from the node forces (regularized
+  Stokeslets of the model's blobs; for slender-body theory and local drag, the line of
+  Stokeslets with the matched blob ``sqrt(e) a``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+from . import kernels
+from .models import Hydrodynamics, RegularizedStokeslets
+
+
+def rigid_motion_map(nodes: np.ndarray, centre) -> np.ndarray:
+    """``J`` ``(3N, 6)``: the node velocities ``U + Omega x (x_i - c)`` of a twist."""
+    q = np.asarray(nodes, float) - np.asarray(centre, float)
+    n = len(q)
+    J = np.zeros((n, 3, 6))
+    J[:, :, :3] = np.eye(3)
+    J[:, 0, 4], J[:, 0, 5] = q[:, 2], -q[:, 1]
+    J[:, 1, 3], J[:, 1, 5] = -q[:, 2], q[:, 0]
+    J[:, 2, 3], J[:, 2, 4] = q[:, 1], -q[:, 0]
+    return J.reshape(3 * n, 6)
+
+
+def resistance(body, model: Hydrodynamics, centre=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """The 6x6 grand resistance of a rigid body about ``centre``: ``(F, T) = -R (U,
+    Omega)`` (blocks in N s/m, N s, N s m)."""
+    _check_model(model)
+    A = model.mobility(body)
+    J = rigid_motion_map(body.nodes, centre)
+    f = np.linalg.solve(A, J)  # forces per unit weight for the six unit motions
+    R = -(J.T * np.repeat(body.weights, 3)) @ f
+    return 0.5 * (R + R.T)  # symmetric by reciprocity; drop the discretisation's asymmetry
+
+
+def swim_step(body, velocities, model: Hydrodynamics, centre=None) -> dict:
+    """One instant of free swimming: the body's shape-change ``velocities`` ``(N, 3)`` at
+    its nodes (m/s, or m per step: the problem is linear) give its rigid twist about
+    ``centre`` (default: the nodes' weighted centroid). Returns ``velocity``,
+    ``angular_velocity`` (about the centre), ``forces`` ``(N, 3)`` per unit weight,
+    ``residual_force`` and ``residual_torque`` (|net| over the sum of magnitudes)."""
+    _check_model(model)
+    x, w = body.nodes, np.asarray(body.weights, float)
+    c = np.average(x, axis=0, weights=w) if centre is None else np.asarray(centre, float)
+    v = np.asarray(velocities, float)
+    if v.shape != x.shape or not np.all(np.isfinite(v)):
+        raise InputError(f"velocities must be finite with shape {x.shape}, got {v.shape}")
+    n = len(x)
+    A = model.mobility(body)
+    J = rigid_motion_map(x, c)
+    M = np.zeros((3 * n + 6, 3 * n + 6))
+    M[: 3 * n, : 3 * n] = A
+    M[: 3 * n, 3 * n :] = -J
+    M[3 * n :, : 3 * n] = J.T * np.repeat(w, 3)
+    rhs = np.concatenate([v.ravel(), np.zeros(6)])
+    solution = np.linalg.solve(M, rhs)
+    f = solution[: 3 * n].reshape(n, 3)
+    twist = solution[3 * n :]
+    wf = w[:, None] * f
+    q = x - c
+    return {
+        "velocity": twist[:3],
+        "angular_velocity": twist[3:],
+        "centre": c,
+        "forces": f,
+        "residual_force": float(np.linalg.norm(wf.sum(0)) / np.abs(wf).sum()),
+        "residual_torque": float(
+            np.linalg.norm(np.cross(q, wf).sum(0))
+            / max(np.linalg.norm(np.cross(q, wf), axis=1).sum(), 1e-300)
+        ),
+    }
+
+
+def flow_velocity(points, body, forces, model: Hydrodynamics) -> np.ndarray:
+    """Fluid velocity ``(M, 3)`` (m/s) at ``points`` ``(M, 3)`` driven by the node
+    ``forces`` per unit weight (the fluid's force on the body) of ``body`` in ``model``'s
+    viscosity: a regularized Stokeslet ``-w_j f_j`` at each node, with the model's blobs
+    (matched blobs ``sqrt(e) a`` for slender-body theory and local drag)."""
+    y = np.ascontiguousarray(np.asarray(points, float).reshape(-1, 3))
+    if not np.all(np.isfinite(y)):
+        raise InputError("flow points must be finite")
+    stokeslets = (
+        model
+        if isinstance(model, RegularizedStokeslets)
+        else RegularizedStokeslets(getattr(model, "viscosity", None) or _viscosity(model))
+    )
+    eps = (
+        np.full(len(body.weights), body.blob)
+        if hasattr(body, "blob")
+        else stokeslets.blob_factor * body.radius
+    )
+    g = -np.asarray(body.weights, float)[:, None] * np.asarray(forces, float)
+    out = np.empty_like(y)
+    kernels.stokeslet_velocity(y, np.ascontiguousarray(body.nodes, float), g, eps, out)
+    return out / (8 * np.pi * stokeslets.viscosity)
+
+
+def _viscosity(model) -> float:
+    raise InputError(f"the {model.name} model has no viscosity: flow needs one")
+
+
+def _check_model(model) -> None:
+    if not isinstance(model, Hydrodynamics):
+        missing = [a for a in ("name", "mobility") if not hasattr(model, a)]
+        raise InputError(
+            f"{type(model).__name__} is not a hydrodynamic model: it lacks {missing} "
+            "(see undulate.hydro.Hydrodynamics)"
+        )

@@ -1,0 +1,113 @@
+"""Planar gaits in any hydrodynamic model: the shape sequence of a filament, embedded in
+3D (z = 0), gives its rigid displacement per step from the free-swimmer system of
+:func:`undulate.hydro.solve.swim_step`.
+
+Each step k -> k+1 is discretised exactly as the planar local-drag solver does it (one
+node per segment at its mid-step midpoint, the midpoint's displacement, the mid-step
+tangent, the mean of the segment's two lengths as weight), so with the
+:class:`~undulate.hydro.models.LocalDrag` model the result is the planar solver's to
+round-off. A planar body in a Stokes flow stays planar: the in-plane and out-of-plane
+unknowns decouple exactly for every model here, so each step solves the in-plane
+``(2N + 3)`` system, batched over steps.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import geometry
+from ..errors import InputError
+from ..solver.core import StepSolution, check_polylines
+from .bodies import FilamentNodes, profile_radius
+from .models import Hydrodynamics
+from .solve import _check_model, rigid_motion_map
+
+#: Steps whose systems are built and solved together (memory: chunk x (2N+3)^2 doubles).
+CHUNK_STEPS = 64
+
+
+def step_nodes(a: np.ndarray, b: np.ndarray, radius: float, profile: str) -> tuple:
+    """Force nodes of the step from polyline ``a`` to ``b`` ``(points, 2)`` (m), and the
+    nodes' displacements ``(N, 3)`` over the step."""
+    mid_a, mid_b = 0.5 * (a[1:] + a[:-1]), 0.5 * (b[1:] + b[:-1])
+    chord = 0.5 * ((a[1:] - a[:-1]) + (b[1:] - b[:-1]))
+    weights = 0.5 * (
+        np.linalg.norm(a[1:] - a[:-1], axis=1) + np.linalg.norm(b[1:] - b[:-1], axis=1)
+    )
+    zeros = np.zeros((len(weights), 1))
+    tangents = np.hstack([chord / np.linalg.norm(chord, axis=1, keepdims=True), zeros])
+    s = np.cumsum(weights) - 0.5 * weights
+    length = weights.sum()
+    nodes = FilamentNodes(
+        np.hstack([0.5 * (mid_a + mid_b), zeros]),
+        tangents,
+        weights,
+        profile_radius(s - 0.5 * length, length, radius, profile),
+    )
+    return nodes, np.hstack([mid_b - mid_a, zeros])
+
+
+def _in_plane(n: int) -> np.ndarray:
+    """Indices of the in-plane unknowns of the (3N + 6) system: x, y of each node's
+    force, U_x, U_y, Omega_z."""
+    rows = np.arange(3 * n).reshape(n, 3)[:, :2].ravel()
+    return np.concatenate([rows, 3 * n + np.array([0, 1, 5])])
+
+
+def _step_system(nodes: FilamentNodes, displacement: np.ndarray, model, centre) -> tuple:
+    n = len(nodes.weights)
+    M = np.zeros((3 * n + 6, 3 * n + 6))
+    J = rigid_motion_map(nodes.nodes, centre)
+    M[: 3 * n, : 3 * n] = model.mobility(nodes)
+    M[: 3 * n, 3 * n :] = -J
+    M[3 * n :, : 3 * n] = J.T * np.repeat(nodes.weights, 3)
+    keep = _in_plane(n)
+    rhs = np.concatenate([displacement.ravel(), np.zeros(6)])
+    return M[np.ix_(keep, keep)], rhs[keep]
+
+
+def swim_shapes(
+    shapes, model: Hydrodynamics, radius: float, profile: str = "spheroidal", with_forces=False
+) -> StepSolution:
+    """Force- and torque-free rigid displacements ``(dx, dy, dtheta)`` of the body-frame
+    origin over each step of the planar shape sequence ``shapes`` ``(frames >= 2,
+    points, 2)`` (m) in ``model``, for a filament of maximum ``radius`` (m) with the
+    radius ``profile`` along it. Residuals are measured from the solved forces;
+    dissipation is ``-sum w f . v`` (J s per step); forces are per node (N s)."""
+    _check_model(model)
+    pts = np.ascontiguousarray(geometry.as_curves(shapes, "shapes"))
+    if pts.shape[-1] != 2 or pts.shape[0] < 2:
+        raise InputError("need planar shapes (frames >= 2, points, 2)")
+    check_polylines(pts)
+    steps, n = pts.shape[0] - 1, pts.shape[1] - 1
+    twists = np.empty((steps, 3))
+    residuals = np.empty((steps, 2))
+    dissipation = np.empty(steps)
+    forces = np.empty((steps, n, 2)) if with_forces else None
+    for first in range(0, steps, CHUNK_STEPS):
+        chunk = range(first, min(steps, first + CHUNK_STEPS))
+        built = []
+        for k in chunk:
+            nodes, shift = step_nodes(pts[k], pts[k + 1], radius, profile)
+            centre = np.append(pts[k].mean(axis=0), 0.0)
+            built.append((nodes, shift, centre, *_step_system(nodes, shift, model, centre)))
+        solutions = np.linalg.solve(
+            np.stack([b[3] for b in built]), np.stack([b[4] for b in built])[..., None]
+        )[..., 0]
+        for k, (nodes, shift, centre, _, _), x in zip(chunk, built, solutions, strict=True):
+            f = x[: 2 * n].reshape(n, 2)
+            ux, uy, w = x[2 * n :]
+            # the planar solver's convention: displacement of the origin, u_0 = u_c - w x c
+            twists[k] = (ux + w * centre[1], uy - w * centre[0], w)
+            wf = nodes.weights[:, None] * f
+            q = nodes.nodes[:, :2] - centre[:2]
+            torque = q[:, 0] * wf[:, 1] - q[:, 1] * wf[:, 0]
+            residuals[k] = (
+                np.linalg.norm(wf.sum(0)) / np.abs(wf).sum(),
+                abs(torque.sum()) / max(np.abs(torque).sum(), 1e-300),
+            )
+            v = shift[:, :2] + np.column_stack([ux - w * q[:, 1], uy + w * q[:, 0]])
+            dissipation[k] = -np.sum(wf * v)
+            if with_forces:
+                forces[k] = wf
+    return StepSolution(twists, residuals[:, 0], residuals[:, 1], dissipation, forces)
