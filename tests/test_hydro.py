@@ -1,0 +1,266 @@
+"""Non-local Stokes models: kernels against the Stokes equations, rigid-body resistance
+against closed forms, free swimmers against the planar local-drag solver and each other
+(hydro spec validation cases H1-H16)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from undulate.bodies3d import spheroid_drag
+from undulate.errors import InputError, ParameterError
+from undulate.gaits.waves import travelling_wave
+from undulate.hydro import (
+    MATCHED_BLOB,
+    Filament,
+    LocalDrag,
+    RegularizedStokeslets,
+    SlenderBody,
+    Surface,
+    flow_velocity,
+    resistance,
+    swim_step,
+)
+from undulate.hydro.swim import swim_shapes
+from undulate.media import ResistiveMedium
+from undulate.solver import integrate_poses, solve_shapes
+
+MU = 1e-3
+
+
+def _blob(r, eps):
+    return 15 * eps**4 / (8 * np.pi * (r**2 + eps**2) ** 3.5)
+
+
+def _velocity(y, g, eps):
+    """Velocity of one regularized Stokeslet of force g at the origin (the kernel)."""
+    out = np.empty((len(y), 3))
+    from undulate.hydro import kernels
+
+    kernels.stokeslet_velocity(y, np.zeros((1, 3)), g[None], np.array([eps]), out)
+    return out / (8 * np.pi * MU)
+
+
+def test_H1_the_blob_kernel_solves_the_forced_stokes_equations():
+    """div u = 0 and mu Lap u + g phi is a gradient (its curl vanishes), by central
+    differences at off-centre points; errors fall as h^2."""
+    eps, g = 0.3, np.array([0.4, -1.0, 0.7])
+    points = np.array([[0.2, 0.1, -0.3], [0.5, -0.4, 0.25], [-0.1, 0.3, 0.6]])
+    residuals = []
+    for h in (2e-2, 1e-2):
+        offsets = h * np.eye(3)
+
+        def u(p):
+            return _velocity(p, g, eps)
+
+        div = sum(
+            (u(points + o)[:, i] - u(points - o)[:, i]) / (2 * h) for i, o in enumerate(offsets)
+        )
+
+        def forced(p):  # mu Lap u + g phi at p
+            lap = sum(u(p + o) - 2 * u(p) + u(p - o) for o in offsets) / h**2
+            return MU * lap + g * _blob(np.linalg.norm(p, axis=1), eps)[:, None]
+
+        def d(i, j):  # d/dx_j of component i of forced
+            return (forced(points + offsets[j])[:, i] - forced(points - offsets[j])[:, i]) / (2 * h)
+
+        curl = np.stack([d(2, 1) - d(1, 2), d(0, 2) - d(2, 0), d(1, 0) - d(0, 1)], axis=1)
+        scale = np.abs(g).max() * _blob(0.0, eps)
+        residuals.append((np.abs(div).max() / np.abs(u(points)).max(), np.abs(curl).max() / scale))
+    assert residuals[1][0] < 1e-3 and residuals[1][1] < 2e-3
+    assert residuals[1][0] < 0.35 * residuals[0][0]  # second order: truncation, not a
+    assert residuals[1][1] < 0.35 * residuals[0][1]  # defect of the kernel
+
+
+def test_H3_the_blob_integrates_to_one():
+    from scipy.integrate import quad
+
+    for eps in (1e-3, 0.1, 2.0):
+        total, _ = quad(lambda r: 4 * np.pi * r**2 * _blob(r, eps), 0, np.inf)
+        assert total == pytest.approx(1.0, rel=1e-8)
+
+
+def test_H4_a_line_of_matched_blobs_is_johnsons_local_term():
+    """Uniform force density on a straight line of blobs (half-length A, h <= eps): the
+    midpoint velocity is (1/8 pi mu)[(2 ln(2A/eps) + 2) I + (2 ln(2A/eps) - 2) t t] g;
+    with eps = sqrt(e) a that is Johnson's [(L + 1) I + (L - 3) t t], L = 2 ln(2A/a)."""
+    A, a, n = 1.0, 1e-3, 4001
+    eps = MATCHED_BLOB * a
+    x = np.zeros((n, 3))
+    x[:, 0] = np.linspace(-A, A, n)
+    w = np.full(n, 2 * A / (n - 1))
+    w[[0, -1]] *= 0.5
+    mid = np.zeros((1, 3))
+    for g, axial in ((np.array([1.0, 0, 0]), True), (np.array([0, 1.0, 0]), False)):
+        out = np.empty((1, 3))
+        from undulate.hydro import kernels
+
+        kernels.stokeslet_velocity(mid, x, w[:, None] * g, np.full(n, eps), out)
+        L = 2 * np.log(2 * A / a)
+        expected = (2 * L - 2) if axial else (L + 1)
+        assert out[0] @ g == pytest.approx(expected, rel=2e-3)
+
+
+def test_H5_H6_spheroid_resistance_in_slender_body_theory():
+    """Uniform force density on a straight spheroid: the discrete SBT gives the slender
+    formulas to round-off, and Chwang & Wu's exact values within 1% at aspect 10 and
+    0.05% at 50 and 100."""
+    length = 1e-3
+    for aspect, tolerance in ((10, 1e-2), (20, 3e-3), (50, 5e-4), (100, 5e-4)):
+        b = length / 2 / aspect
+        R = resistance(Filament.straight(length, b, 200), SlenderBody(MU))
+        log = np.log(length / b)
+        assert R[0, 0] == pytest.approx(2 * np.pi * MU * length / (log - 0.5), rel=1e-12)
+        assert R[1, 1] == pytest.approx(4 * np.pi * MU * length / (log + 0.5), rel=1e-12)
+        exact = spheroid_drag(length / 2, b, MU)
+        assert R[0, 0] == pytest.approx(exact["axial_translation"], rel=tolerance)
+        assert R[1, 1] == pytest.approx(exact["transverse_translation"], rel=tolerance)
+        assert R[5, 5] == pytest.approx(exact["transverse_rotation"], rel=2 * tolerance)
+
+
+@pytest.mark.parametrize("ratio", [0.1, 0.05, 0.01])
+def test_H8_H9_slender_ring_broadside_drag_and_axial_torque(ratio):
+    """Closed-loop SBT, 400 segments: F = 8 pi^2 mu U b / (ln(8b/a) + 1/2) and T = 4 pi^2
+    mu Omega b^3 / (ln(8b/a) - 2) (analytic within this SBT)."""
+    b = 1e-4
+    a = ratio * b
+    R = resistance(Filament.ring(b, a, 400), SlenderBody(MU))
+    log = np.log(8 / ratio)
+    assert R[2, 2] == pytest.approx(8 * np.pi**2 * MU * b / (log + 0.5), rel=1e-3)
+    assert R[5, 5] == pytest.approx(4 * np.pi**2 * MU * b**3 / (log - 2), rel=1e-3)
+    assert np.allclose(R, R.T, atol=1e-12 * np.abs(R).max())
+
+
+def test_a_sphere_of_regularized_stokeslets_converges_to_stokes_drag():
+    """Surface blobs at half the node spacing: within 1% of 6 pi mu a at 2000 nodes, the
+    error falling as the blob (halving when the nodes quadruple)."""
+    a = 1e-6
+    errors = [
+        resistance(Surface.sphere(a, n), RegularizedStokeslets(MU))[0, 0] / (6 * np.pi * MU * a) - 1
+        for n in (500, 2000)
+    ]
+    assert abs(errors[1]) < 0.01
+    assert 1.6 < errors[0] / errors[1] < 2.4
+
+
+def test_regularized_stokeslets_converge_as_the_spacing_falls_below_the_blob():
+    """A straight uniform rod, blob sqrt(e) a fixed: once h <= eps the translational
+    drag changes by under 1% per halving of h (a line of blobs is a first-kind integral
+    equation, so it creeps rather than converging fast: about 0.5% per halving down to
+    h = eps / 16), and sits near the SBT value of the same rod."""
+    length, a = 1.0, 0.01
+    drags = [
+        resistance(Filament.straight(length, a, n, "uniform"), RegularizedStokeslets(MU))[1, 1]
+        for n in (61, 122, 244)
+    ]
+    changes = np.abs(np.diff(drags)) / drags[-1]
+    assert np.all(changes < 0.01)
+    sbt = resistance(Filament.straight(length, a, 40, "uniform"), SlenderBody(MU))[1, 1]
+    assert drags[-1] == pytest.approx(sbt, rel=0.05)
+
+
+def _per_period(solution, shapes):
+    from undulate import geometry
+
+    poses = integrate_poses(solution.twists)
+    lab = geometry.apply_poses(poses, shapes)
+    centroid = lab.mean(axis=1)
+    return (centroid[-1] - centroid[0])[0], poses[-1, 2] - poses[0, 2]
+
+
+def test_H16_local_drag_in_the_free_swimmer_system_is_the_planar_solver():
+    gait = travelling_wave(1.0, 1.5, 1e-3, 2.0, 33)
+    shapes = gait.shapes(gait.times(1, 40))
+    for c_par, c_perp in ((1.0, 2.0), (3e-3, 4.2e-2)):
+        ours = swim_shapes(shapes, LocalDrag(c_par, c_perp), 1e-5)
+        planar = solve_shapes(shapes, ResistiveMedium(c_par, c_perp))
+        np.testing.assert_allclose(ours.twists, planar.twists, rtol=1e-10, atol=1e-10 * 1e-3)
+        np.testing.assert_allclose(ours.dissipation, planar.dissipation, rtol=1e-9)
+
+
+@pytest.mark.parametrize("waves", [1.0, 2.0])
+def test_H12_H13_models_agree_for_slender_bodies_and_separate_as_they_thicken(waves):
+    """theta0 = 1 rad: displacement per period / length in SBT (spheroidal, 40 and 80
+    segments), regularized Stokeslets (uniform, 80) and the consistent local RFT; net
+    rotation and residuals at round-off in every model."""
+    gait = travelling_wave(1.0, waves, 1.0, 1.0, 81)
+    shapes = gait.shapes(gait.times(1, 60))
+    gaps = []
+    for a in (0.01, 0.02):
+        local = LocalDrag.slender_body_limit(MU, 1.0, a)
+        speeds = {}
+        for name, model, profile in (
+            ("rft", local, "spheroidal"),
+            ("sbt", SlenderBody(MU), "spheroidal"),
+            ("mrs", RegularizedStokeslets(MU), "uniform"),
+        ):
+            solution = swim_shapes(shapes, model, a, profile)
+            speeds[name], rotation = _per_period(solution, shapes)
+            assert abs(rotation) < 1e-12
+            assert solution.residual_force.max() < 1e-12
+            assert solution.residual_torque.max() < 1e-12
+        coarse = swim_shapes(gait.shapes(gait.times(1, 60))[:, ::2], SlenderBody(MU), a)
+        assert speeds["sbt"] == pytest.approx(_per_period(coarse, shapes[:, ::2])[0], rel=0.02)
+        assert speeds["sbt"] > 0  # head first, against the wave (the body frame faces +x)
+        gaps.append(abs(speeds["rft"] / speeds["sbt"] - 1))
+        assert speeds["mrs"] == pytest.approx(speeds["sbt"], rel=0.08)
+    assert gaps[0] < 0.06
+    if waves == 2.0:
+        assert gaps[1] > 0.1  # two waves on a thicker body: local drag is off by > 10%
+
+
+def test_scallop_theorem_in_every_model():
+    """A reciprocal stroke (a wave run forward then backward) gives no net motion."""
+    gait = travelling_wave(0.8, 1.0, 1.0, 1.0, 41)
+    half = gait.shapes(gait.times(0.5, 30))
+    shapes = np.concatenate([half, half[-2::-1]])
+    for model, profile in (
+        (LocalDrag(1.0, 2.0), "spheroidal"),
+        (SlenderBody(MU), "spheroidal"),
+        (RegularizedStokeslets(MU), "uniform"),
+    ):
+        solution = swim_shapes(shapes, model, 0.02, profile)
+        poses = integrate_poses(solution.twists)
+        assert np.abs(poses[-1]).max() < 1e-12
+
+
+def test_H15_uniform_radius_slender_body_theory_is_refused_at_fine_spacing():
+    body = Filament.straight(1.0, 0.02, 40, "uniform")  # segments 1.25 radii
+    with pytest.raises(ParameterError, match="unstable.*spheroidal"):
+        resistance(body, SlenderBody(MU))
+    resistance(Filament.straight(1.0, 0.02, 20, "uniform"), SlenderBody(MU))  # 2.5 radii
+    resistance(Filament.straight(1.0, 0.02, 80), SlenderBody(MU))  # spheroidal: fine
+
+
+def test_bad_bodies_get_one_clear_error():
+    with pytest.raises(InputError, match="coarser than the blob"):
+        resistance(Filament.straight(1.0, 0.01, 20, "uniform"), RegularizedStokeslets(MU))
+    radius = np.full(10, 0.01)
+    radius[5] = 0.0
+    with pytest.raises(InputError, match="segment 5 of 10"):
+        Filament(np.column_stack([np.arange(11.0), np.zeros((11, 2))]), radius)
+    with pytest.raises(InputError, match="zero length"):
+        Filament(np.zeros((5, 3)), 0.1)
+    with pytest.raises(InputError, match="needs a filament"):
+        resistance(Surface.sphere(1.0, 50), SlenderBody(MU))
+    with pytest.raises(InputError, match="lacks"):
+        resistance(Filament.straight(1.0, 0.01, 20), object())
+
+
+def test_flow_decays_like_a_stokeslet_and_matches_the_body():
+    """A translating sphere: the flow far away is the Stokeslet of its drag, and on the
+    surface it equals the body's velocity (no slip, up to the blob)."""
+    a = 1.0
+    sphere = Surface.sphere(a, 800)
+    model = RegularizedStokeslets(MU)
+    step = swim_step(sphere, np.tile([1.0, 0, 0], (800, 1)), model, centre=np.zeros(3))
+    # a rigid 'shape change' of the whole body is cancelled by the free motion
+    np.testing.assert_allclose(step["velocity"], [-1.0, 0, 0], atol=1e-9)
+    R = resistance(sphere, model)
+    forces = np.linalg.solve(model.mobility(sphere), np.tile([1.0, 0, 0], 800))
+    far = np.array([[0.0, 50.0, 0.0]])
+    u = flow_velocity(far, sphere, forces.reshape(-1, 3), model)
+    drag = R[0, 0]
+    assert u[0, 0] == pytest.approx(drag / (8 * np.pi * MU * 50.0), rel=2e-3)
+    near = flow_velocity(sphere.nodes[:5] * 1.0, sphere, forces.reshape(-1, 3), model)
+    np.testing.assert_allclose(near, np.tile([1.0, 0, 0], (5, 1)), atol=1e-9)
