@@ -41,42 +41,42 @@ def _velocity(y, g, eps):
     return out / (8 * np.pi * MU)
 
 
+def _stokes_residuals(g, eps, points, h):
+    """Relative |div u| and |curl(mu Lap u + g phi)| by central differences of step h."""
+    offsets = h * np.eye(3)
+
+    def u(p):
+        return _velocity(p, g, eps)
+
+    def forced(p):  # mu Lap u + g phi at p
+        lap = sum(u(p + o) - 2 * u(p) + u(p - o) for o in offsets) / h**2
+        return MU * lap + g * _blob(np.linalg.norm(p, axis=1), eps)[:, None]
+
+    def d(i, j):  # d/dx_j of component i of mu Lap u + g phi
+        return (forced(points + offsets[j])[:, i] - forced(points - offsets[j])[:, i]) / (2 * h)
+
+    div = sum((u(points + o)[:, i] - u(points - o)[:, i]) / (2 * h) for i, o in enumerate(offsets))
+    curl = np.stack([d(2, 1) - d(1, 2), d(0, 2) - d(2, 0), d(1, 0) - d(0, 1)], axis=1)
+    scale = np.abs(g).max() * _blob(0.0, eps)
+    return np.abs(div).max() / np.abs(u(points)).max(), np.abs(curl).max() / scale
+
+
 def test_H1_the_blob_kernel_solves_the_forced_stokes_equations():
     """div u = 0 and mu Lap u + g phi is a gradient (its curl vanishes), by central
-    differences at off-centre points; errors fall as h^2."""
+    differences at off-centre points; the residuals fall as h^2 (truncation, not a
+    defect of the kernel)."""
     eps, g = 0.3, np.array([0.4, -1.0, 0.7])
     points = np.array([[0.2, 0.1, -0.3], [0.5, -0.4, 0.25], [-0.1, 0.3, 0.6]])
-    residuals = []
-    for h in (2e-2, 1e-2):
-        offsets = h * np.eye(3)
-
-        def u(p):
-            return _velocity(p, g, eps)
-
-        div = sum(
-            (u(points + o)[:, i] - u(points - o)[:, i]) / (2 * h) for i, o in enumerate(offsets)
-        )
-
-        def forced(p):  # mu Lap u + g phi at p
-            lap = sum(u(p + o) - 2 * u(p) + u(p - o) for o in offsets) / h**2
-            return MU * lap + g * _blob(np.linalg.norm(p, axis=1), eps)[:, None]
-
-        def d(i, j):  # d/dx_j of component i of forced
-            return (forced(points + offsets[j])[:, i] - forced(points - offsets[j])[:, i]) / (2 * h)
-
-        curl = np.stack([d(2, 1) - d(1, 2), d(0, 2) - d(2, 0), d(1, 0) - d(0, 1)], axis=1)
-        scale = np.abs(g).max() * _blob(0.0, eps)
-        residuals.append((np.abs(div).max() / np.abs(u(points)).max(), np.abs(curl).max() / scale))
-    assert residuals[1][0] < 1e-3 and residuals[1][1] < 2e-3
-    assert residuals[1][0] < 0.35 * residuals[0][0]  # second order: truncation, not a
-    assert residuals[1][1] < 0.35 * residuals[0][1]  # defect of the kernel
+    coarse, fine = (_stokes_residuals(g, eps, points, h) for h in (2e-2, 1e-2))
+    assert fine[0] < 1e-3 and fine[1] < 2e-3
+    assert fine[0] < 0.35 * coarse[0] and fine[1] < 0.35 * coarse[1]
 
 
 def test_H3_the_blob_integrates_to_one():
     from scipy.integrate import quad
 
     for eps in (1e-3, 0.1, 2.0):
-        total, _ = quad(lambda r: 4 * np.pi * r**2 * _blob(r, eps), 0, np.inf)
+        total, _ = quad(lambda r, e=eps: 4 * np.pi * r**2 * _blob(r, e), 0, np.inf)
         assert total == pytest.approx(1.0, rel=1e-8)
 
 
@@ -226,7 +226,7 @@ def test_scallop_theorem_in_every_model():
 
 def test_H15_uniform_radius_slender_body_theory_is_refused_at_fine_spacing():
     body = Filament.straight(1.0, 0.02, 40, "uniform")  # segments 1.25 radii
-    with pytest.raises(ParameterError, match="unstable.*spheroidal"):
+    with pytest.raises(ParameterError, match=r"unstable.*spheroidal"):
         resistance(body, SlenderBody(MU))
     resistance(Filament.straight(1.0, 0.02, 20, "uniform"), SlenderBody(MU))  # 2.5 radii
     resistance(Filament.straight(1.0, 0.02, 80), SlenderBody(MU))  # spheroidal: fine
