@@ -264,3 +264,54 @@ def test_flow_decays_like_a_stokeslet_and_matches_the_body():
     assert u[0, 0] == pytest.approx(drag / (8 * np.pi * MU * 50.0), rel=2e-3)
     near = flow_velocity(sphere.nodes[:5] * 1.0, sphere, forces.reshape(-1, 3), model)
     np.testing.assert_allclose(near, np.tile([1.0, 0, 0], (5, 1)), atol=1e-9)
+
+
+def test_drag_command_json_beside_the_closed_forms():
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    runner = CliRunner()
+    out = runner.invoke(
+        main, ["drag", "--body", "spheroid", "--semi-axes", "5e-6,0.5e-6", "--json"]
+    )
+    assert out.exit_code == 0, out.output
+    d = json.loads(out.output)
+    assert np.array(d["resistance"]).shape == (6, 6) and d["nodes"] == 200
+    assert d["force_axial"] == pytest.approx(d["exact"]["force_axial"], rel=0.01)
+    assert d["torque_axial"] == pytest.approx(d["exact"]["torque_axial"], rel=0.05)
+    assert d["units"]["force_axial"] == "N s m-1"
+    ring = json.loads(
+        runner.invoke(main, ["drag", "--body", "torus", "--nodes", "400", "--json"]).output
+    )
+    assert ring["force_axial"] == pytest.approx(ring["exact"]["force_axial"], rel=1e-3)
+    helix = json.loads(
+        runner.invoke(
+            main, ["drag", "--body", "helix", "--hydro", "stokeslets", "--nodes", "600", "--json"]
+        ).output
+    )
+    sbt = json.loads(runner.invoke(main, ["drag", "--body", "helix", "--json"]).output)
+    assert helix["force_axial"] == pytest.approx(sbt["force_axial"], rel=0.02)
+
+
+@pytest.mark.parametrize(
+    "args, match",
+    [
+        (["--semi-axes", "1,2,3"], "two"),
+        (["--semi-axes", "0.5e-6,5e-6"], "semi_major >= semi_minor"),
+        (["--body", "torus", "--radii", "1e-6,2e-6"], "tube radius"),
+        (["--body", "helix", "--hydro", "stokeslets", "--nodes", "50"], "coarser than the blob"),
+        (["--body", "helix", "--nodes", "2000"], "unstable"),
+        (["--nodes", "1"], "nodes"),
+    ],
+)
+def test_drag_command_refuses_bad_input_in_one_line(args, match):
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    out = CliRunner().invoke(main, ["drag", *args])
+    assert out.exit_code == 2
+    assert match in out.output and len(out.output.strip().splitlines()) == 1

@@ -390,3 +390,21 @@ TRACKS_UNITS = {
     "detector.angle_only": "1",
     "detector.gap_factor": "1",
 }
+
+
+#: ``undulate drag``.
+DRAG_UNITS = {
+    "body": "1",
+    "hydro": "1",
+    "nodes": "1",
+    "resistance": "N s m-1 | N s | N s m (blocks UU, UO/OU, OO)",
+    "force_axial": "N s m-1",
+    "force_transverse": "N s m-1",
+    "torque_axial": "N s m",
+    "torque_transverse": "N s m",
+    "exact.force_axial": "N s m-1",
+    "exact.force_transverse": "N s m-1",
+    "exact.torque_axial": "N s m",
+    "exact.torque_transverse": "N s m",
+    "viscosity": "Pa s",
+}

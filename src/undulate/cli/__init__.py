@@ -1,7 +1,7 @@
 """The ``undulate`` command: a thin layer that parses, calls the library and prints.
 
 One module per command (``simulate``, ``worm``, ``estimate``, ``swimmer``, ``bacterium``,
-``sperm``, ``reproduce``);
+``sperm``, ``drag``, ``reproduce``, ...);
 ``_common`` holds what they share. Heavy modules (NumPy, Numba, xarray, matplotlib) are
 imported inside the commands so that ``undulate --help`` answers at once.
 """
@@ -57,6 +57,7 @@ def main(ctx, debug):
       undulate swimmer three-link --stroke circle --amplitude 0.5 --json
       undulate bacterium --json                         # E. coli, rotating helix, 3D
       undulate sperm --json                             # sea-urchin sperm, beating tail
+      undulate drag --body torus --hydro sbt --json     # Stokes drag, non-local models
       undulate run-tumble --json                        # E. coli population, D_eff
       undulate tracks cells.csv --units um --json       # runs and tumbles in 3D tracks
       undulate sweep spec.toml --store out.zarr         # many points on Dask, resumable
@@ -72,6 +73,7 @@ def main(ctx, debug):
 
 from . import (  # noqa: E402
     bacterium,
+    drag,
     estimate,
     reproduce,
     run_tumble,
@@ -90,6 +92,7 @@ for _module in (
     swimmer,
     bacterium,
     sperm,
+    drag,
     run_tumble,
     tracks,
     sweep,

@@ -183,7 +183,7 @@ class Surface:
 
     nodes: np.ndarray
     weights: np.ndarray
-    blob: float
+    blob: float | np.ndarray
 
     @property
     def spacing(self) -> float:
@@ -195,13 +195,22 @@ class Surface:
         """``nodes`` points on a sphere of ``radius`` about the origin (Fibonacci
         lattice, equal areas); the blob defaults to half the node spacing (the drag error
         is then O(blob / radius): +0.7% at 2000 nodes)."""
-        require_positive("radius", radius)
+        return cls.spheroid(radius, radius, nodes, blob)
+
+    @classmethod
+    def spheroid(cls, semi_major, semi_minor, nodes: int, blob: float | None = None) -> Surface:
+        """``nodes`` points on a prolate spheroid (semi-axes ``semi_major`` along x,
+        ``semi_minor``) about the origin: a Fibonacci lattice of the unit sphere mapped
+        by ``(cos t, sin t e) -> (a cos t, b sin t e)``, area weights from the map's
+        Jacobian ``b sqrt(a^2 sin^2 t + b^2 cos^2 t)``; blobs default to half the local
+        spacing, sqrt(weight) / 2."""
+        a = require_positive("semi_major", semi_major)
+        b = require_positive("semi_minor", semi_minor)
         _check_segments(nodes)
         k = np.arange(nodes) + 0.5
         z = 1 - 2 * k / nodes
         phi = np.pi * (1 + 5**0.5) * k
         rho = np.sqrt(1 - z * z)
-        pts = radius * np.column_stack([rho * np.cos(phi), rho * np.sin(phi), z])
-        weights = np.full(nodes, 4 * np.pi * radius**2 / nodes)
-        spacing = np.sqrt(weights[0])
-        return cls(pts, weights, float(blob if blob is not None else 0.5 * spacing))
+        pts = np.column_stack([a * z, b * rho * np.cos(phi), b * rho * np.sin(phi)])
+        weights = 4 * np.pi / nodes * b * np.sqrt(a**2 * rho**2 + b**2 * z**2)
+        return cls(pts, weights, 0.5 * np.sqrt(weights) if blob is None else float(blob))

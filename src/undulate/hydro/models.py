@@ -132,12 +132,15 @@ class RegularizedStokeslets:
     def blobs(self, body) -> np.ndarray:
         """Blob size at each node (m), checked against the node spacing."""
         if isinstance(body, Surface):
-            if body.blob < MIN_SURFACE_BLOB * body.spacing:
+            eps = np.broadcast_to(np.asarray(body.blob, float), body.weights.shape).copy()
+            small = np.flatnonzero(eps < MIN_SURFACE_BLOB * np.sqrt(body.weights))
+            if small.size:
                 raise InputError(
-                    f"the blob ({body.blob:.3g} m) is below {MIN_SURFACE_BLOB:g} of the node "
-                    f"spacing ({body.spacing:.3g} m): the surface is under-resolved"
+                    f"the blob ({eps[small[0]]:.3g} m) is below {MIN_SURFACE_BLOB:g} of the "
+                    f"node spacing ({np.sqrt(body.weights[small[0]]):.3g} m) at node "
+                    f"{small[0]}: the surface is under-resolved"
                 )
-            return np.full(len(body.weights), body.blob)
+            return eps
         body = filament_nodes(body, self.name)
         eps = self.blob_factor * body.radius
         h = body.weights

@@ -41,12 +41,20 @@ def rigid_motion_map(nodes: np.ndarray, centre) -> np.ndarray:
 
 def resistance(body, model: Hydrodynamics, centre=(0.0, 0.0, 0.0)) -> np.ndarray:
     """The 6x6 grand resistance of a rigid body about ``centre``: ``(F, T) = -R (U,
-    Omega)`` (blocks in N s/m, N s, N s m)."""
+    Omega)`` (blocks in N s/m, N s, N s m). A filament's centreline of forces cannot
+    resist spinning about its own tangent, so for filaments in a model with a viscosity
+    the local rotlet torque ``4 pi mu a^2`` per length about the tangent is added (the
+    slender-body result; it gives Chwang & Wu's axial torque of a slender spheroid)."""
     _check_model(model)
     A = model.mobility(body)
     J = rigid_motion_map(body.nodes, centre)
     f = np.linalg.solve(A, J)  # forces per unit weight for the six unit motions
     R = -(J.T * np.repeat(body.weights, 3)) @ f
+    mu = getattr(model, "viscosity", None)
+    if mu is not None and hasattr(body, "tangents"):
+        t = body.tangents
+        spin = 4 * np.pi * mu * body.radius**2 * body.weights
+        R[3:, 3:] += np.einsum("n,ni,nj->ij", spin, t, t)
     return 0.5 * (R + R.T)  # symmetric by reciprocity; drop the discretisation's asymmetry
 
 
@@ -101,11 +109,7 @@ def flow_velocity(points, body, forces, model: Hydrodynamics) -> np.ndarray:
         if isinstance(model, RegularizedStokeslets)
         else RegularizedStokeslets(getattr(model, "viscosity", None) or _viscosity(model))
     )
-    eps = (
-        np.full(len(body.weights), body.blob)
-        if hasattr(body, "blob")
-        else stokeslets.blob_factor * body.radius
-    )
+    eps = stokeslets.blobs(body) if hasattr(body, "blob") else stokeslets.blob_factor * body.radius
     g = -np.asarray(body.weights, float)[:, None] * np.asarray(forces, float)
     out = np.empty_like(y)
     kernels.stokeslet_velocity(y, np.ascontiguousarray(body.nodes, float), g, eps, out)

@@ -1,0 +1,123 @@
+"""``undulate drag``: the resistance of a rigid spheroid, torus or helix in RFT,
+slender-body theory or regularized Stokeslets."""
+
+from __future__ import annotations
+
+import click
+
+from ._common import POSITIVE, Number, emit, run_guarded
+
+
+class _Pair(click.ParamType):
+    """Two positive numbers, comma separated."""
+
+    name = "A,B"
+
+    def convert(self, value, param, ctx):
+        import math
+
+        parts = str(value).split(",")
+        try:
+            numbers = [float(p) for p in parts]
+        except ValueError:
+            self.fail(f"{value!r} is not two numbers A,B", param, ctx)
+        if len(numbers) != 2 or not all(math.isfinite(x) and x > 0 for x in numbers):
+            self.fail(f"{value!r} must be two finite positive numbers A,B", param, ctx)
+        return tuple(numbers)
+
+
+@click.command("drag")
+@click.option(
+    "--body",
+    "shape",
+    type=click.Choice(["spheroid", "torus", "helix"]),
+    default="spheroid",
+    show_default=True,
+)
+@click.option(
+    "--semi-axes",
+    type=_Pair(),
+    default="5e-6,0.5e-6",
+    show_default=True,
+    help="Spheroid semi-axes A,B (m), A along the symmetry axis, A >= B.",
+)
+@click.option(
+    "--radii",
+    type=_Pair(),
+    default="5e-6,0.25e-6",
+    show_default=True,
+    help="Torus centreline and tube radii CENTRE,TUBE (m).",
+)
+@click.option("--helix-pitch", type=POSITIVE, default=2.22e-6, show_default=True, help="m.")
+@click.option("--helix-radius", type=POSITIVE, default=0.205e-6, show_default=True, help="m.")
+@click.option(
+    "--filament-length", type=POSITIVE, default=7e-6, show_default=True, help="Along the axis, m."
+)
+@click.option("--filament-radius", type=POSITIVE, default=0.01e-6, show_default=True, help="m.")
+@click.option(
+    "--handedness", type=click.Choice(["left", "right"]), default="left", show_default=True
+)
+@click.option(
+    "--hydro",
+    type=click.Choice(["rft", "sbt", "stokeslets"]),
+    default="sbt",
+    show_default=True,
+    help="Local drag (consistent coefficients), slender-body theory, regularized Stokeslets.",
+)
+@click.option("--viscosity", type=POSITIVE, default=1e-3, show_default=True, help="Pa s.")
+@click.option(
+    "--nodes",
+    type=Number(low=2, high=5000, integer=True),
+    default=200,
+    show_default=True,
+    help="Force nodes (segments of a filament; points of a spheroid's surface in stokeslets).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print the result as JSON (SI).")
+def command(**o):
+    """Resistance of a rigid body: forces and torques per unit velocity.
+
+    The spheroid's and helix's axis is x; the torus lies in the x-y plane and its
+    "axial" direction is its normal. Slender-body theory uses a spheroidal radius
+    profile for the spheroid (exact to O(b/a)^2), a uniform one for the torus and
+    helix; regularized Stokeslets put blobs on the spheroid's surface, or along the
+    centreline of the torus and helix with the blob sqrt(e) x radius (nodes no coarser
+    than the blob). Closed forms appear under "exact": Chwang & Wu for the spheroid,
+    the slender-body ring formulas for the torus.
+
+    \b
+      undulate drag --body spheroid --semi-axes 5e-6,0.5e-6 --hydro sbt --json
+      undulate drag --body torus --radii 5e-6,0.25e-6 --nodes 400 --json
+      undulate drag --body helix --hydro stokeslets --nodes 600 --json
+
+    --json keys: resistance (6x6 about the centroid, (F, T) = -R (U, Omega)),
+    force_axial, force_transverse (N s/m), torque_axial, torque_transverse (N s m),
+    nodes, exact.
+    """
+    run_guarded(lambda: _run(o))
+
+
+def _run(o):
+    from ..hydro.drag import body_drag
+    from ..summary import DRAG_UNITS
+
+    helix = None
+    if o["shape"] == "helix":
+        from ..flagella.helix import Helix
+
+        helix = Helix(
+            o["helix_pitch"],
+            o["helix_radius"],
+            o["filament_length"],
+            o["filament_radius"],
+            o["handedness"],
+        )
+    result = body_drag(
+        o["shape"],
+        o["hydro"],
+        o["viscosity"],
+        int(o["nodes"]),
+        semi_axes=o["semi_axes"],
+        radii=o["radii"],
+        helix=helix,
+    )
+    emit(result, o["as_json"], DRAG_UNITS)
