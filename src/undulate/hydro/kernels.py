@@ -95,18 +95,17 @@ def stokeslet_velocity(y, x, g, eps, out):
 def slender_body_mobility(x, t, s, h, local, subtracted, period, out):
     """``8 pi mu A = -(Lambda + K)`` of Johnson's slender-body theory on N segments
     (nodes ``x`` at their midpoints, unit tangents ``t``, midpoint arclengths ``s``,
-    lengths ``h``), with
+    lengths ``h``), with::
 
-        Lambda_i = L_i (I + t t) + (I - 3 t t),  L_i = ``local[i]``,
-        K_ii = -S_i (I + t t),  S_i = ``subtracted[i]`` = the integral of 1/|s_i - s'|
-            outside the node's own segment,
-        K_ij = ln((d + h_j / 2) / (d - h_j / 2)) (d / |R|) (I + R R^T / |R|^2),
-            d = |s_i - s_j| (periodic with ``period`` > 0 for a closed loop),
-            R = x_i - x_j:
+        Lambda_i = L_i (I + t t) + (I - 3 t t),     L_i = local[i]
+        K_ii = -S_i (I + t t),                      S_i = subtracted[i]
+        K_ij = ln((d + h_j/2) / (d - h_j/2)) (d / |R|) (I + R R / |R|^2)
 
-    the integrand's singular factor 1/|s - s'| integrated exactly over segment j, its
-    smooth factor at the midpoint (Tornberg & Shelley 2004, eq. 5; the self segment
-    contributes nothing at first order)."""
+    where ``S_i`` is the integral of ``1/|s_i - s'|`` outside the node's own segment,
+    ``d = |s_i - s_j|`` (periodic with ``period`` > 0 for a closed loop) and ``R = x_i -
+    x_j``: the integrand's singular factor integrated exactly over segment j, its smooth
+    factor at the midpoint (Tornberg & Shelley 2004, eq. 5; the self segment contributes
+    nothing at first order)."""
     n = x.shape[0]
     for i in prange(n):
         for j in range(n):

@@ -77,7 +77,7 @@ class LocalDrag:
 @dataclass(frozen=True)
 class SlenderBody:
     """Johnson's slender-body theory (Tornberg & Shelley's form), first-order
-    collocation at segment midpoints:
+    collocation at segment midpoints::
 
         8 pi mu u(s) = -[L(s)(I + t t) + (I - 3 t t)] f(s)
                        - int [(I + R R / R^2) / |R| f(s') - (I + t t) / |s - s'| f(s)] ds',

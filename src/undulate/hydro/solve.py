@@ -63,7 +63,8 @@ def swim_step(body, velocities, model: Hydrodynamics, centre=None) -> dict:
     its nodes (m/s, or m per step: the problem is linear) give its rigid twist about
     ``centre`` (default: the nodes' weighted centroid). Returns ``velocity``,
     ``angular_velocity`` (about the centre), ``forces`` ``(N, 3)`` per unit weight,
-    ``residual_force`` and ``residual_torque`` (|net| over the sum of magnitudes)."""
+    ``residual_force`` and ``residual_torque`` (the norm of the net force or torque
+    over the sum of the nodes' norms)."""
     _check_model(model)
     x, w = body.nodes, np.asarray(body.weights, float)
     c = np.average(x, axis=0, weights=w) if centre is None else np.asarray(centre, float)
