@@ -315,3 +315,52 @@ def test_drag_command_refuses_bad_input_in_one_line(args, match):
     out = CliRunner().invoke(main, ["drag", *args])
     assert out.exit_code == 2
     assert match in out.output and len(out.output.strip().splitlines()) == 1
+
+
+def test_the_wall_kernel_vanishes_on_the_wall_and_is_divergence_free():
+    from undulate.hydro import kernels
+
+    source, g, eps = np.array([[0.3, -0.2, 0.7]]), np.array([[0.5, -1.0, 0.8]]), np.array([0.1])
+
+    def u(points):
+        out = np.empty((len(points), 3))
+        kernels.blake_velocity(np.ascontiguousarray(points), source, g, eps, out)
+        return out
+
+    rng = np.random.default_rng(0)
+    wall = np.column_stack([rng.uniform(-3, 3, (20, 2)), np.zeros(20)])
+    assert np.abs(u(wall)).max() < 1e-12 * np.abs(u(source)).max()
+    points = np.array([[0.1, 0.4, 0.5], [0.9, 0.0, 1.5], [-0.4, 0.2, 0.2]])
+    for h in (1e-3,):
+        div = sum(
+            (u(points + h * e)[:, i] - u(points - h * e)[:, i]) / (2 * h)
+            for i, e in enumerate(np.eye(3))
+        )
+        assert np.abs(div).max() < 1e-5 * np.abs(u(points)).max()
+    far = u(np.array([[0.3, -0.2, 200.7]]))  # far above, the wall's images cancel the force
+    free = _velocity(np.array([[0.0, 0.0, 200.0]]), g[0], eps[0]) * 8 * np.pi * MU
+    assert np.abs(far).max() < 1e-3 * np.abs(free).max()
+
+
+@pytest.mark.parametrize("height", [2.0, 4.0, 8.0])
+def test_a_sphere_near_a_wall_against_brenner_and_faxen(height):
+    """Blob spheres (2000 nodes) above the wall over the same sphere far from it: the
+    drag rises as Brenner's exact series (towards the wall) and Faxen's (along it)."""
+    from undulate.theory import sphere_wall_drag_parallel, sphere_wall_drag_perpendicular
+
+    sphere = Surface.sphere(1.0, 2000)
+    free = resistance(sphere, RegularizedStokeslets(MU))
+    raised = Surface(sphere.nodes + np.array([0.0, 0.0, height]), sphere.weights, sphere.blob)
+    R = resistance(raised, RegularizedStokeslets(MU, wall=True), centre=(0.0, 0.0, height))
+    assert R[0, 0] / free[0, 0] == pytest.approx(sphere_wall_drag_parallel(height), rel=2e-3)
+    assert R[2, 2] / free[2, 2] == pytest.approx(sphere_wall_drag_perpendicular(height), rel=8e-3)
+    assert sphere_wall_drag_perpendicular(1.543) == pytest.approx(
+        3.036, abs=1e-3
+    )  # Brenner's table
+
+
+def test_a_body_through_the_wall_is_refused():
+    sphere = Surface.sphere(1.0, 200)
+    low = Surface(sphere.nodes + np.array([0.0, 0.0, 0.5]), sphere.weights, sphere.blob)
+    with pytest.raises(InputError, match="through the wall"):
+        resistance(low, RegularizedStokeslets(MU, wall=True))

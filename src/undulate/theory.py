@@ -186,3 +186,34 @@ def three_sphere_velocity(radius, arms, amplitudes, omega, phase_difference) -> 
     d1, d2 = amplitudes
     geometric_factor = 1 / L1**2 + 1 / L2**2 - 1 / (L1 + L2) ** 2
     return a / 6 * geometric_factor * d1 * d2 * omega * np.sin(phase_difference)
+
+
+def sphere_wall_drag_perpendicular(height_over_radius):
+    """Drag of a sphere moving towards a plane no-slip wall over Stokes' 6 pi mu a U, at
+    centre height h = ``height_over_radius`` a (Brenner 1961, Chem. Eng. Sci. 16, 242,
+    eq. 2.19, exact):
+
+        lambda = (4/3) sinh(alpha) sum_n n(n+1) / ((2n-1)(2n+3)) *
+                 [(2 sinh((2n+1) alpha) + (2n+1) sinh(2 alpha)) /
+                  (4 sinh^2((n+1/2) alpha) - (2n+1)^2 sinh^2(alpha)) - 1],
+
+    ``alpha = arccosh(h / a)``; summed until the terms vanish in double precision."""
+    ratio = float(height_over_radius)
+    if not (np.isfinite(ratio) and ratio > 1):
+        raise ParameterError(f"the sphere must sit above the wall: h/a > 1, got {ratio!r}")
+    alpha = np.arccosh(ratio)
+    n = np.arange(1, max(2, min(2000, int(340 / alpha))))  # sinh stays finite
+    bracket = (2 * np.sinh((2 * n + 1) * alpha) + (2 * n + 1) * np.sinh(2 * alpha)) / (
+        4 * np.sinh((n + 0.5) * alpha) ** 2 - (2 * n + 1) ** 2 * np.sinh(alpha) ** 2
+    ) - 1
+    return float(
+        4 / 3 * np.sinh(alpha) * np.sum(n * (n + 1) / ((2 * n - 1) * (2 * n + 3)) * bracket)
+    )
+
+
+def sphere_wall_drag_parallel(height_over_radius):
+    """Drag of a sphere translating parallel to a plane no-slip wall over 6 pi mu a U, by
+    Faxen's series in xi = a / h (Happel & Brenner 1965, eq. 7-4.28): ``1 / (1 - 9/16 xi
+    + 1/8 xi^3 - 45/256 xi^4 - 1/16 xi^5)``; accurate to about 1% down to h = 1.5 a."""
+    xi = 1.0 / float(height_over_radius)
+    return 1.0 / (1 - 9 / 16 * xi + xi**3 / 8 - 45 / 256 * xi**4 - xi**5 / 16)

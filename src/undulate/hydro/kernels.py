@@ -133,3 +133,89 @@ def slender_body_mobility(x, t, s, h, local, subtracted, period, out):
                 for q in range(3):
                     eye = 1.0 if p == q else 0.0
                     out[bi + p, bj + q] = factor * (eye + r[p] * r[q] / r2)
+
+
+@njit(cache=True, inline="always")
+def _blake_block(px, py, pz, sx, sy, h, eps, scale, out, i, j):
+    """``out[3i:3i+3, 3j:3j+3] = scale`` times the regularized Stokeslet at (sx, sy, h)
+    above the no-slip wall z = 0 with its image system, evaluated at (px, py, pz):
+    Ainley, Durkin, Embid, Boindala & Cortez (2008), eq. 26, with the sign of the
+    rotlet term as corrected by Smith (2009, Proc. R. Soc. A 465, 3605). Writing
+    ``R = p - (sx, sy, -h)``, ``Re = sqrt(|R|^2 + e^2)``, ``D = diag(1, 1, -1)``:
+
+        S_ij = S_e(p - s)_ij - S_e(R)_ij                      direct and image Stokeslet
+             - 6 h^2 e^2 D_ij / Re^5                           blob term
+             + 2 h^2 [D_ij / Re^3 - 3 R_i R_j D_jj / Re^5]     potential dipole
+             + 2 h [d_i3 R_j D_jj (|R|^2 + 4 e^2) / Re^5 - D_ij R_3 / Re^3
+                    + d_j3 R_i / Re^3 + 3 R_3 R_i R_j D_jj / Re^5]   Stokes dipole
+             - 6 h e^2 (d_i3 R_j - d_ij R_3) / Re^5            rotlet difference
+    """
+    e2 = eps * eps
+    rx, ry, rz = px - sx, py - sy, pz - h
+    r2 = rx * rx + ry * ry + rz * rz
+    d = (r2 + e2) ** 1.5
+    R = (px - sx, py - sy, pz + h)
+    R2 = R[0] * R[0] + R[1] * R[1] + R[2] * R[2]
+    inv = 1.0 / np.sqrt(R2 + e2)
+    inv3 = inv * inv * inv
+    inv5 = inv3 * inv * inv
+    r = (rx, ry, rz)
+    for a in range(3):
+        for b in range(3):
+            delta = 1.0 if a == b else 0.0
+            wall = (1.0 if b < 2 else -1.0) * delta  # D_ab
+            sign_b = 1.0 if b < 2 else -1.0  # D_bb
+            direct = ((r2 + 2.0 * e2) * delta + r[a] * r[b]) / d
+            image = ((R2 + 2.0 * e2) * delta + R[a] * R[b]) * inv3
+            blob = 6.0 * h * h * e2 * wall * inv5
+            dipole = 2.0 * h * h * (wall * inv3 - 3.0 * R[a] * R[b] * sign_b * inv5)
+            stokes = (
+                2.0
+                * h
+                * (
+                    (R[b] * sign_b * (R2 + 4.0 * e2) * inv5 if a == 2 else 0.0)
+                    - wall * R[2] * inv3
+                    + (R[a] * inv3 if b == 2 else 0.0)
+                    + 3.0 * R[2] * R[a] * R[b] * sign_b * inv5
+                )
+            )
+            rotlet = 6.0 * h * e2 * ((R[b] if a == 2 else 0.0) - delta * R[2]) * inv5
+            out[i + a, j + b] = scale * (direct - image - blob + dipole + stokes - rotlet)
+
+
+@njit(cache=True, parallel=True)
+def blake_mobility(x, w, eps, out):
+    """``8 pi mu A`` of regularized Stokeslets above the wall z = 0 (each node's force
+    on the fluid ``-w_j f_j`` with its image system, :func:`_blake_block`)."""
+    n = x.shape[0]
+    for i in prange(n):
+        for j in range(n):
+            _blake_block(
+                x[i, 0],
+                x[i, 1],
+                x[i, 2],
+                x[j, 0],
+                x[j, 1],
+                x[j, 2],
+                eps[j],
+                -w[j],
+                out,
+                3 * i,
+                3 * j,
+            )
+
+
+@njit(cache=True, parallel=True)
+def blake_velocity(y, x, g, eps, out):
+    """``8 pi mu u(y_k)`` above the wall z = 0 for forces ``g`` on the fluid at nodes
+    ``x`` (``out`` ``(M, 3)``)."""
+    for k in prange(y.shape[0]):
+        block = np.empty((3, 3))
+        for c in range(3):
+            out[k, c] = 0.0
+        for j in range(x.shape[0]):
+            _blake_block(
+                y[k, 0], y[k, 1], y[k, 2], x[j, 0], x[j, 1], x[j, 2], eps[j], 1.0, block, 0, 0
+            )
+            for a in range(3):
+                out[k, a] += block[a, 0] * g[j, 0] + block[a, 1] * g[j, 1] + block[a, 2] * g[j, 2]

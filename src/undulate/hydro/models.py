@@ -119,10 +119,14 @@ class RegularizedStokeslets:
     """The method of regularized Stokeslets (Cortez, Fauci & Medovikov 2005): each node
     a blob ``15 eps^4 / (8 pi (r^2 + eps^2)^{7/2})`` of force, the exact Stokes flow of
     the blobs. On a filament ``eps = blob_factor * a`` (default sqrt(e): the blob that
-    matches slender-body theory); on a surface the surface's own blob size."""
+    matches slender-body theory); on a surface the surface's own blob size. With
+    ``wall``, the fluid fills z > 0 above a no-slip plane z = 0 and each blob carries
+    its regularized image system (Ainley et al. 2008): the velocity vanishes on the
+    wall."""
 
     viscosity: float
     blob_factor: float = MATCHED_BLOB
+    wall: bool = False
     name: str = "stokeslets"
 
     def __post_init__(self):
@@ -160,7 +164,12 @@ class RegularizedStokeslets:
             body = filament_nodes(body, self.name)
         x = np.ascontiguousarray(body.nodes, dtype=float)
         A = np.empty((3 * len(x), 3 * len(x)))
-        kernels.stokeslet_mobility(x, np.ascontiguousarray(body.weights, float), eps, A)
+        w = np.ascontiguousarray(body.weights, float)
+        if self.wall:
+            require_above_wall(x, "node")
+            kernels.blake_mobility(x, w, eps, A)
+        else:
+            kernels.stokeslet_mobility(x, w, eps, A)
         A /= 8 * np.pi * self.viscosity
         return A
 
@@ -191,4 +200,15 @@ def _require_stable(local: np.ndarray, h: np.ndarray, a: np.ndarray) -> None:
             f"on a filament whose radius does not taper to its ends (needs >= "
             f"{MIN_SEGMENT_RADII:g}); use --radius-profile spheroidal, fewer nodes, or "
             "regularized Stokeslets"
+        )
+
+
+def require_above_wall(points: np.ndarray, what: str) -> None:
+    """Refuse points on or below the wall z = 0 (the fluid is z > 0)."""
+    below = np.flatnonzero(points[:, 2] <= 0)
+    if below.size:
+        k = below[0]
+        raise InputError(
+            f"{what} {k} is at z = {points[k, 2]:.3g} m: on or through the wall z = 0 "
+            f"({below.size} of {len(points)} are); the fluid is z > 0"
         )

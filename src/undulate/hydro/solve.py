@@ -24,7 +24,7 @@ import numpy as np
 
 from ..errors import InputError
 from . import kernels
-from .models import Hydrodynamics, RegularizedStokeslets
+from .models import Hydrodynamics, RegularizedStokeslets, require_above_wall
 
 
 def rigid_motion_map(nodes: np.ndarray, centre) -> np.ndarray:
@@ -101,7 +101,8 @@ def flow_velocity(points, body, forces, model: Hydrodynamics) -> np.ndarray:
     """Fluid velocity ``(M, 3)`` (m/s) at ``points`` ``(M, 3)`` driven by the node
     ``forces`` per unit weight (the fluid's force on the body) of ``body`` in ``model``'s
     viscosity: a regularized Stokeslet ``-w_j f_j`` at each node, with the model's blobs
-    (matched blobs ``sqrt(e) a`` for slender-body theory and local drag)."""
+    (matched blobs ``sqrt(e) a`` for slender-body theory and local drag) and, for a
+    model with a wall, their images."""
     y = np.ascontiguousarray(np.asarray(points, float).reshape(-1, 3))
     if not np.all(np.isfinite(y)):
         raise InputError("flow points must be finite")
@@ -113,7 +114,12 @@ def flow_velocity(points, body, forces, model: Hydrodynamics) -> np.ndarray:
     eps = stokeslets.blobs(body) if hasattr(body, "blob") else stokeslets.blob_factor * body.radius
     g = -np.asarray(body.weights, float)[:, None] * np.asarray(forces, float)
     out = np.empty_like(y)
-    kernels.stokeslet_velocity(y, np.ascontiguousarray(body.nodes, float), g, eps, out)
+    nodes = np.ascontiguousarray(body.nodes, float)
+    if stokeslets.wall:
+        require_above_wall(y, "flow point")
+        kernels.blake_velocity(y, nodes, g, eps, out)
+    else:
+        kernels.stokeslet_velocity(y, nodes, g, eps, out)
     return out / (8 * np.pi * stokeslets.viscosity)
 
 
