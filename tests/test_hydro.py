@@ -172,10 +172,12 @@ def test_H16_local_drag_in_the_free_swimmer_system_is_the_planar_solver():
     gait = travelling_wave(1.0, 1.5, 1e-3, 2.0, 33)
     shapes = gait.shapes(gait.times(1, 40))
     for c_par, c_perp in ((1.0, 2.0), (3e-3, 4.2e-2)):
-        ours = swim_shapes(shapes, LocalDrag(c_par, c_perp), 1e-5)
-        planar = solve_shapes(shapes, ResistiveMedium(c_par, c_perp))
+        ours = swim_shapes(shapes, LocalDrag(c_par, c_perp), 1e-5, with_forces=True)
+        planar = solve_shapes(shapes, ResistiveMedium(c_par, c_perp), with_forces=True)
         np.testing.assert_allclose(ours.twists, planar.twists, rtol=1e-10, atol=1e-10 * 1e-3)
         np.testing.assert_allclose(ours.dissipation, planar.dissipation, rtol=1e-9)
+        scale = np.abs(planar.forces).max()
+        np.testing.assert_allclose(ours.forces, planar.forces, rtol=0, atol=1e-10 * scale)
 
 
 @pytest.mark.parametrize("waves", [1.0, 2.0])
@@ -364,3 +366,70 @@ def test_a_body_through_the_wall_is_refused():
     low = Surface(sphere.nodes + np.array([0.0, 0.0, 0.5]), sphere.weights, sphere.blob)
     with pytest.raises(InputError, match="through the wall"):
         resistance(low, RegularizedStokeslets(MU, wall=True))
+
+
+def test_a_swimmer_held_near_a_wall_swims_faster_and_recovers_free_space_far_away():
+    """Body in a plane parallel to the wall: the wall raises the drag anisotropy, so the
+    same stroke goes further the closer the wall (about 30% at 5% of a length); far
+    from it the free-space result returns."""
+    gait = travelling_wave(1.0, 1.0, 1.0, 1.0, 81)
+    shapes = gait.shapes(gait.times(1, 40))
+    free = _per_period(swim_shapes(shapes, RegularizedStokeslets(MU), 0.02, "uniform"), shapes)[0]
+    wall = RegularizedStokeslets(MU, wall=True)
+    near = [
+        _per_period(swim_shapes(shapes, wall, 0.02, "uniform", wall_distance=h), shapes)[0]
+        for h in (0.05, 0.1, 0.3, 20.0)
+    ]
+    assert near[0] > near[1] > near[2] > free
+    assert near[0] > 1.2 * free
+    assert near[3] == pytest.approx(free, rel=1e-4)
+    with pytest.raises(InputError, match="needs a model with a wall"):
+        swim_shapes(shapes, RegularizedStokeslets(MU), 0.02, "uniform", wall_distance=0.1)
+
+
+def test_simulate_command_with_non_local_hydrodynamics():
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+    from undulate.hydro.swim import PlanarHydro
+
+    args = ["simulate", "travelling-wave", "--waves", "2", "--points", "41"]
+    args += ["--frames-per-cycle", "40", "--cycles", "1", "--json"]
+    runner = CliRunner()
+    out = runner.invoke(main, [*args, "--hydro", "sbt", "--slenderness", "0.02"])
+    assert out.exit_code == 0, out.output
+    sbt = json.loads(out.output)
+    assert sbt["hydro"]["model"] == "sbt" and sbt["hydro"]["radius_profile"] == "spheroidal"
+    assert sbt["residual_force"] < 1e-12
+    gait = travelling_wave(1.0, 2.0, 1e-3, 1.0, 41)
+    hydro = PlanarHydro(SlenderBody(1e-3), 2e-5)
+    from undulate.analysis import simulate_gait
+
+    _, library = simulate_gait(gait, ResistiveMedium(1.0, 2.0), 1, 40, hydro=hydro)
+    assert sbt["speed"] == pytest.approx(library["speed"], rel=1e-12)
+    rft = json.loads(runner.invoke(main, args).output)
+    assert rft["speed"] > 1.1 * sbt["speed"]  # two waves, a/L = 0.02: local drag is fast
+    for extra, match in (
+        (["--slenderness", "0.02"], "needs --hydro"),
+        (["--hydro", "sbt", "--K", "3"], "for --hydro rft"),
+        (["--hydro", "sbt", "--wall-distance", "1e-4"], "needs --hydro stokeslets"),
+        (["--hydro", "stokeslets"], "coarser than the blob"),
+    ):
+        bad = runner.invoke(main, [*args, *extra])
+        assert bad.exit_code == 2 and match in bad.output, bad.output
+
+
+def test_every_wave_gait_takes_amplitude_and_waves():
+    from undulate.gaits import BUILTIN
+
+    for name, factory in BUILTIN.items():
+        default = factory(1e-3, 1.0, 33)
+        same = factory(1e-3, 1.0, 33, None, None)
+        t = default.times(0.25, 8)
+        np.testing.assert_array_equal(default.shapes(t), same.shapes(t))
+        changed = factory(1e-3, 1.0, 33, 0.3 if "sinusoid" not in name else 0.02, 2.0)
+        assert not np.allclose(changed.shapes(t), default.shapes(t)), name
+        with pytest.raises(ParameterError):
+            factory(1e-3, 1.0, 33, -1.0, None)

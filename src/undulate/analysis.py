@@ -211,13 +211,20 @@ def simulate_gait(
     cycles: float = 2.0,
     frames_per_cycle: int = 200,
     method: str = "exact",
+    hydro=None,
 ):
-    """Simulate a built-in or user gait for whole cycles; returns ``(dataset, summary)``."""
+    """Simulate a built-in or user gait for whole cycles; returns ``(dataset, summary)``
+    (``hydro``: a non-local model for the steps, see :func:`undulate.solver.simulate`)."""
     from .solver import simulate
 
     t = gait.times(cycles, frames_per_cycle)
     ds = simulate(
-        gait.shapes(t), medium, time=t, method=method, attrs={"gait": type(gait).__name__}
+        gait.shapes(t),
+        medium,
+        time=t,
+        method=method,
+        attrs={"gait": type(gait).__name__},
+        hydro=hydro,
     )
     summary = motion_summary(ds, gait.wave_speed)
     summary["energy_per_cycle"] = summary["dissipated_energy"] / cycles

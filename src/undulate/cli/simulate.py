@@ -8,8 +8,10 @@ from ._common import (
     COUNT,
     POSITIVE,
     Fail,
+    Number,
     check_outputs,
     emit,
+    given,
     note,
     refuse_inapplicable,
     run_guarded,
@@ -31,7 +33,12 @@ MEDIUM_OPTIONS = {
     "wavelength",
 }
 COMMON_OPTIONS = MEDIUM_OPTIONS | {"method", "out", "as_json"}
-GAIT_OPTIONS = COMMON_OPTIONS | {"length", "frequency", "cycles", "frames_per_cycle", "points"}
+HYDRO_OPTIONS = {"hydro", "slenderness", "radius_profile", "wall_distance"}
+GAIT_OPTIONS = (
+    COMMON_OPTIONS
+    | HYDRO_OPTIONS
+    | {"length", "frequency", "cycles", "frames_per_cycle", "points", "amplitude", "waves"}
+)
 RECORDING_OPTIONS = COMMON_OPTIONS | {"skeletons", "units", "pixel_size", "worm_id"}
 
 
@@ -111,6 +118,43 @@ def choose_medium(ctx, wavelength, length):
 @click.option(
     "--frequency", type=POSITIVE, help="Undulation frequency of a gait (Hz; default per gait)."
 )
+@click.option(
+    "--amplitude",
+    type=POSITIVE,
+    help="Wave amplitude of a gait: tangent-angle amplitude (rad) for travelling-wave, "
+    "crawl and swim; A/lambda for sinusoid and crawl-sinusoid.",
+)
+@click.option(
+    "--waves",
+    type=POSITIVE,
+    help="Waves on the body of a gait (sinusoid: wavelengths along x per body length).",
+)
+@click.option(
+    "--hydro",
+    type=click.Choice(["rft", "sbt", "stokeslets"]),
+    default="rft",
+    show_default=True,
+    help="Local drag (the medium options), slender-body theory or regularized "
+    "Stokeslets (viscosity from --viscosity, default water 1e-3 Pa s).",
+)
+@click.option(
+    "--slenderness",
+    type=Number(low=0, high=0.2, low_open=True),
+    default=0.01,
+    show_default=True,
+    help="Body radius over length a/L, for --hydro sbt or stokeslets.",
+)
+@click.option(
+    "--radius-profile",
+    type=click.Choice(["spheroidal", "uniform"]),
+    help="Radius along the body for sbt/stokeslets (default: spheroidal for sbt, "
+    "uniform for stokeslets).",
+)
+@click.option(
+    "--wall-distance",
+    type=POSITIVE,
+    help="Stokeslets only: the body swims in a plane this far (m) above a no-slip wall.",
+)
 @click.option("--cycles", type=POSITIVE, default=2.0, show_default=True, help="Cycles to simulate.")
 @click.option("--frames-per-cycle", type=COUNT, default=200, show_default=True)
 @click.option("--points", type=COUNT, default=65, show_default=True, help="Points per body.")
@@ -149,6 +193,14 @@ def command(ctx, gait, skeletons, **options):
     observed motion; the path predicted from the shapes alone is compared with the
     observed one over the valid segments (gaps are never bridged).
 
+    --hydro sbt or stokeslets replaces local drag by non-local Stokes flow around a
+    body of radius --slenderness x --length (the medium options then do not apply);
+    with --wall-distance the body is held in its plane above a no-slip wall.
+
+    \b
+      undulate simulate travelling-wave --amplitude 1 --waves 2 --hydro sbt \\
+          --slenderness 0.02 --json
+
     The JSON summary has speed, mean_velocity, net_displacement, net_rotation,
     v_prog_over_v_wave (null without a wave), residual_force, residual_torque,
     body_length, and for recordings observed_displacement and predicted_displacement;
@@ -181,11 +233,19 @@ def _gait(ctx, name, o):
     from .. import analysis, gaits
 
     default_f = 2.0 if name == "swim" else 0.4 if name.startswith("crawl") else 1.0
-    g = gaits.BUILTIN[name](o["length"], o["frequency"] or default_f, o["points"])
-    medium = choose_medium(ctx, o["wavelength"] or g.body_wavelength, o["length"])
-    ds, summary = analysis.simulate_gait(g, medium, o["cycles"], o["frames_per_cycle"], o["method"])
+    g = gaits.BUILTIN[name](
+        o["length"], o["frequency"] or default_f, o["points"], o["amplitude"], o["waves"]
+    )
+    hydro, medium = _hydro(ctx, o)
+    if hydro is None:
+        medium = choose_medium(ctx, o["wavelength"] or g.body_wavelength, o["length"])
+    ds, summary = analysis.simulate_gait(
+        g, medium, o["cycles"], o["frames_per_cycle"], o["method"], hydro=hydro
+    )
     summary["gait"] = g.describe()
     summary["medium"] = medium.describe()
+    if hydro is not None:
+        summary["hydro"] = hydro.describe() | {"nodes": o["points"] - 1}
     warnings = []
     if o["frames_per_cycle"] < WELL_RESOLVED_FRAMES_PER_CYCLE:
         warnings.append(
@@ -199,6 +259,37 @@ def _gait(ctx, name, o):
         )
     summary["warnings"] = warnings
     return ds, summary, "lab_points"
+
+
+def _hydro(ctx, o):
+    """The non-local model of --hydro sbt/stokeslets and the slender-body limit of local
+    drag that labels it; (None, None) for --hydro rft."""
+    if o["hydro"] == "rft":
+        for name in ("slenderness", "radius_profile", "wall_distance"):
+            if given(ctx, name):
+                raise Fail(f"--{name.replace('_', '-')} needs --hydro sbt or stokeslets")
+        return None, None
+    from .. import media
+    from ..hydro import LocalDrag, RegularizedStokeslets, SlenderBody
+    from ..hydro.swim import PlanarHydro
+
+    for name in MEDIUM_OPTIONS - {"viscosity"}:
+        if given(ctx, name):
+            raise Fail(f"--{name.replace('_', '-')} is for --hydro rft (local drag)")
+    if o["wall_distance"] is not None and o["hydro"] != "stokeslets":
+        raise Fail("--wall-distance needs --hydro stokeslets (the wall's image system)")
+    mu = o["viscosity"] or 1e-3
+    radius = o["slenderness"] * o["length"]
+    if o["hydro"] == "sbt":
+        model, profile = SlenderBody(mu), o["radius_profile"] or "spheroidal"
+    else:
+        model = RegularizedStokeslets(mu, wall=o["wall_distance"] is not None)
+        profile = o["radius_profile"] or "uniform"
+    local = LocalDrag.slender_body_limit(mu, o["length"], radius)
+    medium = media.ResistiveMedium(
+        local.c_par, local.c_perp, mu, name=f"{o['hydro']} (labelled by its local limit)"
+    )
+    return PlanarHydro(model, radius, profile, o["wall_distance"]), medium
 
 
 def _recording(ctx, path, o):

@@ -304,17 +304,49 @@ def celegans_crawl_idealised(
     )
 
 
-#: Built-in gaits by CLI name: factories taking length (m), frequency (Hz) and n_points.
+def _sinusoid(length, frequency, n_points, amplitude=None, waves=None):
+    """Gray-Hancock body; ``amplitude`` is A / lambda (default 0.05), ``waves`` the
+    wavelengths along x per body length (default 1.5)."""
+    wavelength = length / require_positive("waves", 1.5 if waves is None else waves)
+    ratio = require_positive("amplitude", 0.05 if amplitude is None else amplitude)
+    return LateralSinusoid(length, n_points, frequency, ratio * wavelength, wavelength)
+
+
+def _pick(value, default):
+    return default if value is None else value
+
+
+#: The built-in wave gaits by name: ``BUILTIN[name](length, frequency, n_points,
+#: amplitude=None, waves=None)``. ``amplitude`` is the tangent-angle amplitude (rad) of
+#: ``travelling-wave``, ``crawl`` and ``swim`` (at the head), the ratio A / lambda of
+#: ``sinusoid`` and ``crawl-sinusoid``; ``waves`` the waves on the body (for
+#: ``sinusoid``: wavelengths along x per body length). None keeps each gait's default.
 BUILTIN = {
-    "sinusoid": lambda length, frequency, n_points: LateralSinusoid(
-        length, n_points, frequency, amplitude=0.05 * length / 1.5, wavelength=length / 1.5
+    "sinusoid": _sinusoid,
+    "travelling-wave": lambda length, frequency, n_points, amplitude=None, waves=None: (
+        travelling_wave(_pick(amplitude, 1.0), _pick(waves, 1.0), length, frequency, n_points)
     ),
-    "travelling-wave": lambda length, frequency, n_points: travelling_wave(
-        1.0, 1.0, length, frequency, n_points
+    "crawl": lambda length, frequency, n_points, amplitude=None, waves=None: celegans_crawl(
+        length,
+        frequency,
+        n_points,
+        waves_on_body=_pick(waves, 1.5),
+        theta_amplitude=_pick(amplitude, 0.9),
     ),
-    "crawl": lambda length, frequency, n_points: celegans_crawl(length, frequency, n_points),
-    "crawl-sinusoid": lambda length, frequency, n_points: celegans_crawl_idealised(
-        length, frequency, n_points
+    "crawl-sinusoid": lambda length, frequency, n_points, amplitude=None, waves=None: (
+        celegans_crawl_idealised(
+            length,
+            frequency,
+            n_points,
+            waves_on_body=_pick(waves, 1.5),
+            amplitude_over_wavelength=_pick(amplitude, 0.12),
+        )
     ),
-    "swim": lambda length, frequency, n_points: celegans_swim(length, frequency, n_points),
+    "swim": lambda length, frequency, n_points, amplitude=None, waves=None: celegans_swim(
+        length,
+        frequency,
+        n_points,
+        wavelength_over_length=1.0 / require_positive("waves", _pick(waves, 1.0 / 1.5)),
+        theta_amplitude=_pick(amplitude, 1.1),
+    ),
 }

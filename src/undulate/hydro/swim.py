@@ -6,19 +6,27 @@ Each step k -> k+1 is discretised exactly as the planar local-drag solver does i
 node per segment at its mid-step midpoint, the midpoint's displacement, the mid-step
 tangent, the mean of the segment's two lengths as weight), so with the
 :class:`~undulate.hydro.models.LocalDrag` model the result is the planar solver's to
-round-off. A planar body in a Stokes flow stays planar: the in-plane and out-of-plane
-unknowns decouple exactly for every model here, so each step solves the in-plane
-``(2N + 3)`` system, batched over steps.
+round-off. A planar body in unbounded Stokes flow stays planar: the in-plane and
+out-of-plane unknowns decouple exactly for every model here, so each step solves the
+in-plane ``(2N + 3)`` system, batched over steps.
+
+Near a wall (``wall_distance``: the body's plane parallel to the no-slip wall z = 0 at
+that height) the wall couples the two, and the body is taken as held in its plane (by
+contact or lubrication with the surface, as a worm on a slide): every node's velocity
+has no z part, the forces keep all three components, and only the in-plane force and
+the torque about z balance: a ``(3N + 3)`` system per step.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .. import geometry
-from ..errors import InputError
+from ..errors import InputError, ParameterError, require_positive
 from ..solver.core import StepSolution, check_polylines
-from .bodies import FilamentNodes, profile_radius
+from .bodies import PROFILES, FilamentNodes, profile_radius
 from .models import Hydrodynamics
 from .solve import _check_model, rigid_motion_map
 
@@ -26,9 +34,9 @@ from .solve import _check_model, rigid_motion_map
 CHUNK_STEPS = 64
 
 
-def step_nodes(a: np.ndarray, b: np.ndarray, radius: float, profile: str) -> tuple:
-    """Force nodes of the step from polyline ``a`` to ``b`` ``(points, 2)`` (m), and the
-    nodes' displacements ``(N, 3)`` over the step."""
+def step_nodes(a: np.ndarray, b: np.ndarray, radius: float, profile: str, height=0.0) -> tuple:
+    """Force nodes of the step from polyline ``a`` to ``b`` ``(points, 2)`` (m), in the
+    plane z = ``height``, and the nodes' displacements ``(N, 3)`` over the step."""
     mid_a, mid_b = 0.5 * (a[1:] + a[:-1]), 0.5 * (b[1:] + b[:-1])
     chord = 0.5 * ((a[1:] - a[:-1]) + (b[1:] - b[:-1]))
     weights = 0.5 * (
@@ -39,7 +47,7 @@ def step_nodes(a: np.ndarray, b: np.ndarray, radius: float, profile: str) -> tup
     s = np.cumsum(weights) - 0.5 * weights
     length = weights.sum()
     nodes = FilamentNodes(
-        np.hstack([0.5 * (mid_a + mid_b), zeros]),
+        np.hstack([0.5 * (mid_a + mid_b), zeros + height]),
         tangents,
         weights,
         profile_radius(s - 0.5 * length, length, radius, profile),
@@ -47,34 +55,48 @@ def step_nodes(a: np.ndarray, b: np.ndarray, radius: float, profile: str) -> tup
     return nodes, np.hstack([mid_b - mid_a, zeros])
 
 
-def _in_plane(n: int) -> np.ndarray:
-    """Indices of the in-plane unknowns of the (3N + 6) system: x, y of each node's
-    force, U_x, U_y, Omega_z."""
-    rows = np.arange(3 * n).reshape(n, 3)[:, :2].ravel()
-    return np.concatenate([rows, 3 * n + np.array([0, 1, 5])])
+def _kept(n: int, held: bool) -> np.ndarray:
+    """Indices kept from the (3N + 6) system: U_x, U_y, Omega_z and their balances, with
+    the x, y parts of each node's force and velocity (free planar body) or all three
+    (body held in its plane near a wall)."""
+    nodes = np.arange(3 * n) if held else np.arange(3 * n).reshape(n, 3)[:, :2].ravel()
+    return np.concatenate([nodes, 3 * n + np.array([0, 1, 5])])
 
 
-def _step_system(nodes: FilamentNodes, displacement: np.ndarray, model, centre) -> tuple:
+def _step_system(nodes: FilamentNodes, displacement: np.ndarray, model, centre, held) -> tuple:
     n = len(nodes.weights)
     M = np.zeros((3 * n + 6, 3 * n + 6))
     J = rigid_motion_map(nodes.nodes, centre)
     M[: 3 * n, : 3 * n] = model.mobility(nodes)
     M[: 3 * n, 3 * n :] = -J
     M[3 * n :, : 3 * n] = J.T * np.repeat(nodes.weights, 3)
-    keep = _in_plane(n)
+    keep = _kept(n, held)
     rhs = np.concatenate([displacement.ravel(), np.zeros(6)])
     return M[np.ix_(keep, keep)], rhs[keep]
 
 
 def swim_shapes(
-    shapes, model: Hydrodynamics, radius: float, profile: str = "spheroidal", with_forces=False
+    shapes,
+    model: Hydrodynamics,
+    radius: float,
+    profile: str = "spheroidal",
+    with_forces=False,
+    wall_distance: float | None = None,
 ) -> StepSolution:
     """Force- and torque-free rigid displacements ``(dx, dy, dtheta)`` of the body-frame
     origin over each step of the planar shape sequence ``shapes`` ``(frames >= 2,
     points, 2)`` (m) in ``model``, for a filament of maximum ``radius`` (m) with the
-    radius ``profile`` along it. Residuals are measured from the solved forces;
-    dissipation is ``-sum w f . v`` (J s per step); forces are per node (N s)."""
+    radius ``profile`` along it; with ``wall_distance`` (m) the body is held in the
+    plane at that height above the model's wall (module docstring). Residuals are
+    measured from the solved in-plane forces; dissipation is ``-sum w f . v`` (J s per
+    step); forces are per node, in plane (N s)."""
     _check_model(model)
+    held = wall_distance is not None
+    if held and not getattr(model, "wall", False):
+        raise InputError(
+            f"a wall distance needs a model with a wall (regularized Stokeslets with "
+            f"wall=True), not {model.name}"
+        )
     pts = np.ascontiguousarray(geometry.as_curves(shapes, "shapes"))
     if pts.shape[-1] != 2 or pts.shape[0] < 2:
         raise InputError("need planar shapes (frames >= 2, points, 2)")
@@ -88,15 +110,16 @@ def swim_shapes(
         chunk = range(first, min(steps, first + CHUNK_STEPS))
         built = []
         for k in chunk:
-            nodes, shift = step_nodes(pts[k], pts[k + 1], radius, profile)
-            centre = np.append(pts[k].mean(axis=0), 0.0)
-            built.append((nodes, shift, centre, *_step_system(nodes, shift, model, centre)))
+            nodes, shift = step_nodes(pts[k], pts[k + 1], radius, profile, wall_distance or 0.0)
+            centre = np.append(pts[k].mean(axis=0), wall_distance or 0.0)
+            built.append((nodes, shift, centre, *_step_system(nodes, shift, model, centre, held)))
         solutions = np.linalg.solve(
             np.stack([b[3] for b in built]), np.stack([b[4] for b in built])[..., None]
         )[..., 0]
+        width = 3 if held else 2
         for k, (nodes, shift, centre, _, _), x in zip(chunk, built, solutions, strict=True):
-            f = x[: 2 * n].reshape(n, 2)
-            ux, uy, w = x[2 * n :]
+            f = x[: width * n].reshape(n, width)[:, :2]
+            ux, uy, w = x[width * n :]
             # the planar solver's convention: displacement of the origin, u_0 = u_c - w x c
             twists[k] = (ux + w * centre[1], uy - w * centre[0], w)
             wf = nodes.weights[:, None] * f
@@ -111,3 +134,37 @@ def swim_shapes(
             if with_forces:
                 forces[k] = wf
     return StepSolution(twists, residuals[:, 0], residuals[:, 1], dissipation, forces)
+
+
+@dataclass(frozen=True)
+class PlanarHydro:
+    """A planar gait's hydrodynamics declared as data: the model, the body's maximum
+    radius (m), its radius profile and, near a wall, the height of the body's plane
+    (m). :func:`undulate.solver.simulate` takes one as ``hydro`` in place of local drag."""
+
+    model: Hydrodynamics
+    radius: float
+    profile: str = "spheroidal"
+    wall_distance: float | None = None
+
+    def __post_init__(self):
+        _check_model(self.model)
+        require_positive("radius", self.radius)
+        if self.profile not in PROFILES:
+            raise ParameterError(f"radius profile must be one of {PROFILES}, got {self.profile!r}")
+        if self.wall_distance is not None:
+            require_positive("wall_distance", self.wall_distance)
+
+    def solve(self, shapes, with_forces: bool = False) -> StepSolution:
+        return swim_shapes(
+            shapes, self.model, self.radius, self.profile, with_forces, self.wall_distance
+        )
+
+    def describe(self) -> dict:
+        return {
+            "model": self.model.name,
+            "radius": self.radius,
+            "radius_profile": self.profile,
+            "wall_distance": self.wall_distance,
+            "viscosity": getattr(self.model, "viscosity", None),
+        }

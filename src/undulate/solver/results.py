@@ -19,6 +19,7 @@ def simulate(
     drag_scale=None,
     tolerance: float = 1e-10,
     attrs=None,
+    hydro=None,
 ):
     """Move a body through its shape sequence in ``medium`` and return an ``xarray.Dataset``.
 
@@ -29,6 +30,9 @@ def simulate(
             (rate independence); only velocities, forces and power need time.
         start_pose: lab pose (x, y, theta) of the body frame at the first frame.
         method: ``"exact"`` or ``"relaxation"`` (see :func:`solve_shapes`).
+        hydro: None (local drag in ``medium``), or a non-local model for the steps, e.g.
+            :class:`undulate.hydro.swim.PlanarHydro`; ``medium`` then only labels the
+            result (give the model's slender-body limit for comparison).
 
     Dims: ``time`` (frames), ``step`` (frames - 1), ``point``, ``segment``, ``space`` (x, y).
     Variables: ``body_shape``, ``lab_points``, ``pose_x/pose_y/pose_theta`` (body-frame
@@ -41,14 +45,18 @@ def simulate(
     import xarray as xr
 
     shapes = geometry.as_curves(shapes, "shapes")
-    solution = solve_shapes(
-        shapes,
-        medium,
-        method=method,
-        drag_scale=drag_scale,
-        with_forces=method == "exact",
-        tolerance=tolerance,
-    )
+    if hydro is not None:
+        solution = hydro.solve(shapes, with_forces=True)
+        method = f"hydro:{hydro.describe()['model']}"
+    else:
+        solution = solve_shapes(
+            shapes,
+            medium,
+            method=method,
+            drag_scale=drag_scale,
+            with_forces=method == "exact",
+            tolerance=tolerance,
+        )
     poses = integrate_poses(solution.twists, start_pose)
     lab = geometry.apply_poses(poses, shapes)
     frames = shapes.shape[0]
@@ -117,5 +125,8 @@ def simulate(
     )
     if medium.viscosity is not None:
         ds.attrs["viscosity"] = medium.viscosity
+    if hydro is not None:
+        described = hydro.describe()
+        ds.attrs.update({f"hydro_{k}": v for k, v in described.items() if v is not None})
     ds.attrs.update(attrs or {})
     return ds
