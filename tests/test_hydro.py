@@ -433,3 +433,56 @@ def test_every_wave_gait_takes_amplitude_and_waves():
         assert not np.allclose(changed.shapes(t), default.shapes(t)), name
         with pytest.raises(ParameterError):
             factory(1e-3, 1.0, 33, -1.0, None)
+
+
+def _swim_flow(x, y, hydro=None, frame=10):
+    from undulate.gaits import BUILTIN
+    from undulate.hydro.flow import swimmer_flow
+    from undulate.hydro.swim import PlanarHydro
+
+    gait = BUILTIN["swim"](1e-3, 2.0, 41)
+    t = gait.times(1, 40)
+    hydro = hydro or PlanarHydro(SlenderBody(1e-3), 2e-5)
+    return swimmer_flow(gait.shapes(t), t, hydro, frame, np.asarray(x), np.asarray(y))
+
+
+def test_a_force_free_swimmer_drives_a_dipolar_far_field_without_divergence():
+    """|u| falls as 1/r^2 far away (a force dipole: the swimmer exerts no net force),
+    and the in-plane field of a planar swimmer is divergence-free (w = 0 by symmetry)."""
+    speeds = [float(_swim_flow([r], [0.0])["speed"][0, 0]) for r in (1e-2, 2e-2, 4e-2)]
+    ratios = np.array(speeds[:-1]) / np.array(speeds[1:])
+    np.testing.assert_allclose(ratios, 4.0, rtol=0.05)
+    h = 1e-6
+    x = np.array([0.6e-3 - h, 0.6e-3, 0.6e-3 + h])
+    y = np.array([0.3e-3 - h, 0.3e-3, 0.3e-3 + h])
+    ds = _swim_flow(x, y)
+    u, v = ds["u"].values, ds["v"].values
+    div = (u[1, 2] - u[1, 0]) / (2 * h) + (v[2, 1] - v[0, 1]) / (2 * h)
+    gradient = np.abs(u[1, 2] - u[1, 0]) / (2 * h)
+    assert abs(div) < 1e-5 * gradient
+    assert np.abs(ds["w"].values).max() == 0.0
+
+
+def test_flow_command_writes_netcdf_with_units_and_a_picture(tmp_path):
+    import json
+
+    import xarray as xr
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    nc, png = tmp_path / "flow.nc", tmp_path / "flow.png"
+    args = ["flow", "swim", "--grid", "-1e-3,1e-3,-1e-3,1e-3,21,17", "--out", str(nc)]
+    out = CliRunner().invoke(main, [*args, "--plot", str(png), "--json"])
+    assert out.exit_code == 0, out.output
+    summary = json.loads(out.output)
+    assert summary["grid"] == [21, 17] and summary["units"]["max_speed"] == "m s-1"
+    with xr.open_dataset(nc) as ds:
+        assert ds["speed"].shape == (17, 21)
+        assert all(ds[v].attrs["units"] == "m s-1" for v in ("u", "v", "w", "speed"))
+        assert ds.attrs["hydro_model"] == "sbt"
+    assert png.stat().st_size > 10_000
+    bad = CliRunner().invoke(main, ["flow", "swim", "--grid", "1,0,0,1,10,10"])
+    assert bad.exit_code == 2 and "X0 < X1" in bad.output
+    wall = CliRunner().invoke(main, ["flow", "swim", "--wall-distance", "1e-4"])
+    assert wall.exit_code == 2 and "needs --hydro stokeslets" in wall.output

@@ -408,3 +408,19 @@ DRAG_UNITS = {
     "exact.torque_transverse": "N s m",
     "viscosity": "Pa s",
 }
+
+
+#: ``undulate flow``.
+FLOW_UNITS = {
+    "max_speed": "m s-1",
+    "body_velocity": "m s-1",
+    "grid": "1",
+    "hydro.model": "1",
+    "hydro.radius": "m",
+    "hydro.radius_profile": "1",
+    "hydro.wall_distance": "m",
+    "hydro.viscosity": "Pa s",
+    "time": "s",
+    "out": "1",
+    "plot": "1",
+}

@@ -145,6 +145,37 @@ def plot_tracks_summary(tracks, settings=None, examples: int = 3):
     return fig
 
 
+def plot_flow(ds, ax=None, path=None, title=None):
+    """Streamlines and speed (log colour scale, with its colour bar) of a flow Dataset
+    from :func:`undulate.hydro.flow.swimmer_flow`, the body's centreline on top; axes in
+    units of the body length. Written to ``path`` and the path returned, or the Figure
+    (or the axes' Figure) returned."""
+    from matplotlib.colors import LogNorm
+
+    from .figures._common import subplots
+
+    fig, ax = subplots(figsize=(6, 5)) if ax is None else (ax.figure, ax)
+    body = ds["centreline"].values
+    length = float(np.sum(np.linalg.norm(np.diff(body, axis=0), axis=1)))
+    x, y = ds["x"].values / length, ds["y"].values / length
+    speed = ds["speed"].values
+    positive = speed[speed > 0]
+    norm = LogNorm(vmin=max(positive.min(), positive.max() * 1e-3), vmax=positive.max())
+    mesh = ax.pcolormesh(
+        x, y, np.maximum(speed, norm.vmin), norm=norm, cmap="viridis", shading="auto"
+    )
+    ax.streamplot(x, y, ds["u"].values, ds["v"].values, color="white", linewidth=0.6, density=1.4)
+    ax.plot(body[:, 0] / length, body[:, 1] / length, color="tab:red", lw=3)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x / body length")
+    ax.set_ylabel("y / body length")
+    fig.colorbar(mesh, ax=ax, label="fluid speed (m/s)")
+    ax.set_title(
+        title or f"{ds.attrs.get('hydro_model', '')}: flow at t = {ds.attrs['time']:.3g} s"
+    )
+    return save(fig, path) if path is not None else fig
+
+
 def save(fig, path, **savefig_options) -> str:
     """Write a Figure to ``path`` atomically (format by extension); returns the path."""
     from .io.output import FIGURE_FORMATS, atomic_path, output_format

@@ -58,6 +58,7 @@ def main(ctx, debug):
       undulate bacterium --json                         # E. coli, rotating helix, 3D
       undulate sperm --json                             # sea-urchin sperm, beating tail
       undulate drag --body torus --hydro sbt --json     # Stokes drag, non-local models
+      undulate flow swim --hydro sbt --plot flow.png    # streamlines around a swimmer
       undulate run-tumble --json                        # E. coli population, D_eff
       undulate tracks cells.csv --units um --json       # runs and tumbles in 3D tracks
       undulate sweep spec.toml --store out.zarr         # many points on Dask, resumable
@@ -75,6 +76,7 @@ from . import (  # noqa: E402
     bacterium,
     drag,
     estimate,
+    flow,
     reproduce,
     run_tumble,
     simulate,
@@ -93,6 +95,7 @@ for _module in (
     bacterium,
     sperm,
     drag,
+    flow,
     run_tumble,
     tracks,
     sweep,

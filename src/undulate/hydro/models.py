@@ -43,10 +43,12 @@ class Hydrodynamics(Protocol):
 @dataclass(frozen=True)
 class LocalDrag:
     """Resistive-force theory: ``f = -[c_par t t + c_perp (I - t t)] u`` at each node,
-    a block-diagonal mobility (N s/m^2)."""
+    a block-diagonal mobility (N s/m^2). ``viscosity`` (Pa s, optional) is only for
+    drawing the flow of the local forces and adding the rotlet torque."""
 
     c_par: float
     c_perp: float
+    viscosity: float | None = None
     name: str = "rft"
 
     def __post_init__(self):
@@ -62,7 +64,7 @@ class LocalDrag:
         if L <= 1:
             raise ParameterError(f"length / radius = {length / radius:g} is not slender")
         mu = require_positive("viscosity", viscosity)
-        return cls(4 * np.pi * mu / (L - 1), 8 * np.pi * mu / (L + 1))
+        return cls(4 * np.pi * mu / (L - 1), 8 * np.pi * mu / (L + 1), mu)
 
     def mobility(self, body) -> np.ndarray:
         t = filament_nodes(body, self.name).tangents

@@ -75,6 +75,23 @@ def _step_system(nodes: FilamentNodes, displacement: np.ndarray, model, centre, 
     return M[np.ix_(keep, keep)], rhs[keep]
 
 
+def step_forces(a: np.ndarray, b: np.ndarray, hydro) -> tuple:
+    """One step from polyline ``a`` to ``b`` (m) in ``hydro`` (a :class:`PlanarHydro`):
+    its force nodes, their forces per unit weight ``(N, 3)`` (N/m times the step's
+    duration; the z parts are those holding a body in its plane near a wall) and the
+    step's twist (U_x, U_y, Omega_z) about the centre of ``a``."""
+    held = hydro.wall_distance is not None
+    height = hydro.wall_distance or 0.0
+    nodes, shift = step_nodes(a, b, hydro.radius, hydro.profile, height)
+    centre = np.append(a.mean(axis=0), height)
+    M, rhs = _step_system(nodes, shift, hydro.model, centre, held)
+    x = np.linalg.solve(M, rhs)
+    n, width = len(nodes.weights), 3 if held else 2
+    forces = np.zeros((n, 3))
+    forces[:, :width] = x[: width * n].reshape(n, width)
+    return nodes, forces, x[width * n :]
+
+
 def swim_shapes(
     shapes,
     model: Hydrodynamics,
