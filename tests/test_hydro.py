@@ -301,7 +301,7 @@ def test_drag_command_json_beside_the_closed_forms():
 @pytest.mark.parametrize(
     "args, match",
     [
-        (["--semi-axes", "1,2,3"], "two"),
+        (["--semi-axes", "1,2,3"], "2 finite numbers"),
         (["--semi-axes", "0.5e-6,5e-6"], "semi_major >= semi_minor"),
         (["--body", "torus", "--radii", "1e-6,2e-6"], "tube radius"),
         (["--body", "helix", "--hydro", "stokeslets", "--nodes", "50"], "coarser than the blob"),
@@ -447,20 +447,26 @@ def _swim_flow(x, y, hydro=None, frame=10):
 
 
 def test_a_force_free_swimmer_drives_a_dipolar_far_field_without_divergence():
-    """|u| falls as 1/r^2 far away (a force dipole: the swimmer exerts no net force),
-    and the in-plane field of a planar swimmer is divergence-free (w = 0 by symmetry)."""
+    """|u| falls as 1/r^2 far away (a force dipole: the swimmer exerts no net force);
+    the field is divergence-free in 3D (in the body's plane w = 0 by symmetry, but dw/dz
+    is not: the in-plane divergence alone need not vanish)."""
+    from undulate.gaits import BUILTIN
+    from undulate.hydro.swim import PlanarHydro, step_forces
+
     speeds = [float(_swim_flow([r], [0.0])["speed"][0, 0]) for r in (1e-2, 2e-2, 4e-2)]
     ratios = np.array(speeds[:-1]) / np.array(speeds[1:])
     np.testing.assert_allclose(ratios, 4.0, rtol=0.05)
-    h = 1e-6
-    x = np.array([0.6e-3 - h, 0.6e-3, 0.6e-3 + h])
-    y = np.array([0.3e-3 - h, 0.3e-3, 0.3e-3 + h])
-    ds = _swim_flow(x, y)
-    u, v = ds["u"].values, ds["v"].values
-    div = (u[1, 2] - u[1, 0]) / (2 * h) + (v[2, 1] - v[0, 1]) / (2 * h)
-    gradient = np.abs(u[1, 2] - u[1, 0]) / (2 * h)
-    assert abs(div) < 1e-5 * gradient
-    assert np.abs(ds["w"].values).max() == 0.0
+    gait = BUILTIN["swim"](1e-3, 2.0, 41)
+    shapes = gait.shapes(gait.times(1, 40))
+    hydro = PlanarHydro(SlenderBody(MU), 2e-5)
+    nodes, forces, _ = step_forces(shapes[10], shapes[11], hydro)
+    h, p = 1e-6, np.array([0.6e-3, 0.3e-3, 0.1e-3])
+    stencil = np.array([p + s * h * e for e in np.eye(3) for s in (1, -1)])
+    u = flow_velocity(stencil, nodes, forces, hydro.model)
+    div = sum((u[2 * i, i] - u[2 * i + 1, i]) / (2 * h) for i in range(3))
+    in_plane = abs(u[0, 0] - u[1, 0]) / (2 * h) + abs(u[2, 1] - u[3, 1]) / (2 * h)
+    assert abs(div) < 1e-4 * in_plane  # central differences: O(h^2) truncation
+    assert np.abs(_swim_flow([0.5e-3], [0.2e-3])["w"].values).max() == 0.0
 
 
 def test_flow_command_writes_netcdf_with_units_and_a_picture(tmp_path):
@@ -486,3 +492,81 @@ def test_flow_command_writes_netcdf_with_units_and_a_picture(tmp_path):
     assert bad.exit_code == 2 and "X0 < X1" in bad.output
     wall = CliRunner().invoke(main, ["flow", "swim", "--wall-distance", "1e-4"])
     assert wall.exit_code == 2 and "needs --hydro stokeslets" in wall.output
+
+
+def test_a_clamped_swimmer_pushes_its_anchor_with_r_times_its_free_twist():
+    """Linearity of Stokes flow: at each instant the clamped body's anchor force is the
+    instantaneous resistance times the free swimmer's twist, in every model; the mean
+    pull points where the free swimmer goes."""
+    from undulate.gaits import BUILTIN
+    from undulate.hydro.pump import tethered_swimmer
+    from undulate.hydro.swim import PlanarHydro, step_nodes
+
+    gait = BUILTIN["swim"](1e-3, 2.0, 41)
+    t = gait.times(1, 40)
+    shapes = gait.shapes(t)
+    dt = t[1] - t[0]
+    for model, profile in (
+        (LocalDrag.slender_body_limit(MU, 1e-3, 2e-5), "spheroidal"),
+        (SlenderBody(MU), "spheroidal"),
+        (RegularizedStokeslets(MU), "uniform"),
+    ):
+        hydro = PlanarHydro(model, 2e-5, profile)
+        clamped = tethered_swimmer(shapes, t, hydro, "clamped")
+        free = swim_shapes(shapes, model, 2e-5, profile)
+        for k in (3, 17, 31):
+            nodes, _ = step_nodes(shapes[k], shapes[k + 1], 2e-5, profile)
+            centre = np.append(shapes[k].mean(axis=0), 0.0)
+            R = resistance(nodes, model, centre=centre)[np.ix_([0, 1, 5], [0, 1, 5])]
+            dx, dy, w = free.twists[k]
+            xi = np.array([dx - w * centre[1], dy + w * centre[0], w])
+            np.testing.assert_allclose(
+                clamped["anchor_forces"][k],
+                (R @ xi)[:2] / dt,
+                rtol=1e-5,
+                atol=1e-9 * np.abs(R @ xi).max() / dt,
+            )
+        assert clamped["anchor_force"][0] > 0 and free.twists[:, 0].sum() > 0
+        assert abs(clamped["anchor_force"][1]) < 1e-10 * clamped["anchor_force"][0]
+        pivot = tethered_swimmer(shapes, t, hydro, "head")
+        assert (
+            np.abs(pivot["anchor_torques"]).max() < 1e-12 * np.abs(clamped["anchor_torques"]).max()
+        )
+        assert pivot["power"] > 0 and clamped["power"] > 0
+
+
+def test_the_flux_of_a_force_along_a_wall_is_f_h_over_pi_mu():
+    """Quadrature of the regularized Blakelet's velocity over a plane across it."""
+    from undulate.hydro import kernels
+    from undulate.hydro.pump import wall_flow_rate
+
+    h, force = 0.7, np.array([[1.0, 0.0, 0.0]])
+    y = np.concatenate([-np.geomspace(1e-3, 1e3, 200)[::-1], [0.0], np.geomspace(1e-3, 1e3, 200)])
+    z = np.geomspace(1e-4, 1e3, 250)
+    Y, Z = np.meshgrid(y, z)
+    points = np.column_stack([np.full(Y.size, 1.5), Y.ravel(), Z.ravel()])
+    u = np.empty_like(points)
+    kernels.blake_velocity(points, np.array([[0.0, 0.0, h]]), force, np.array([0.01]), u)
+    ux = u[:, 0].reshape(Z.shape) / (8 * np.pi * MU)
+    flux = np.trapezoid(np.trapezoid(ux, y, axis=1), z)
+    assert flux == pytest.approx(wall_flow_rate(force, np.array([h]), MU), rel=2e-3)
+
+
+def test_cilia_pump_only_with_an_asymmetric_beat():
+    """A reciprocal beat (asymmetry 0) pumps nothing: its residual falls as 1/phases^2;
+    the curled recovery stroke pumps along the effective stroke, more with more
+    asymmetry; neighbours in a row share the work."""
+    from undulate.hydro.pump import cilia_carpet
+
+    kwargs = {"radius": 0.2e-6, "length": 10e-6}
+    reciprocal = [cilia_carpet(asymmetry=0.0, phases=n, **kwargs)["flow_rate"] for n in (30, 60)]
+    pumping = [cilia_carpet(asymmetry=a, phases=60, **kwargs) for a in (0.3, 0.6)]
+    assert pumping[1]["flow_rate"] > pumping[0]["flow_rate"] > 0
+    assert abs(reciprocal[1]) < 0.02 * pumping[1]["flow_rate"]
+    assert abs(reciprocal[0] / reciprocal[1]) == pytest.approx(4.0, rel=0.15)
+    row = cilia_carpet(cilia=3, spacing=4e-6, asymmetry=0.6, phases=30, **kwargs)
+    single = cilia_carpet(asymmetry=0.6, phases=30, **kwargs)
+    assert single["flow_rate"] < row["flow_rate"] < 3 * single["flow_rate"]
+    assert row["efficiency"] > 0 and row["power"] > 0
+    with pytest.raises(InputError, match="overlap"):
+        cilia_carpet(cilia=2, spacing=0.3e-6, **kwargs)

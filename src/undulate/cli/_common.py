@@ -130,6 +130,31 @@ class Number(click.ParamType):
 
 
 POSITIVE = Number(low=0, low_open=True)
+
+
+class Numbers(click.ParamType):
+    """``count`` finite numbers, comma separated (all > 0 with ``positive``), named by
+    ``label`` (e.g. ``A,B``) in help and errors."""
+
+    def __init__(self, count: int, label: str, positive: bool = False):
+        self.count, self.name, self.positive = count, label, positive
+
+    def convert(self, value, param, ctx):
+        import math
+
+        if isinstance(value, tuple):
+            return value
+        try:
+            numbers = tuple(float(p) for p in str(value).split(","))
+        except ValueError:
+            self.fail(f"{value!r} is not {self.count} numbers {self.name}", param, ctx)
+        if len(numbers) != self.count or not all(math.isfinite(x) for x in numbers):
+            self.fail(f"{value!r} must be {self.count} finite numbers {self.name}", param, ctx)
+        if self.positive and not all(x > 0 for x in numbers):
+            self.fail(f"{value!r}: {self.name} must all be positive", param, ctx)
+        return numbers
+
+
 NON_NEGATIVE = Number(low=0)
 FINITE = Number()
 COUNT = Number(low=1, integer=True)

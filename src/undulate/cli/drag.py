@@ -5,25 +5,7 @@ from __future__ import annotations
 
 import click
 
-from ._common import POSITIVE, Number, emit, run_guarded
-
-
-class _Pair(click.ParamType):
-    """Two positive numbers, comma separated."""
-
-    name = "A,B"
-
-    def convert(self, value, param, ctx):
-        import math
-
-        parts = str(value).split(",")
-        try:
-            numbers = [float(p) for p in parts]
-        except ValueError:
-            self.fail(f"{value!r} is not two numbers A,B", param, ctx)
-        if len(numbers) != 2 or not all(math.isfinite(x) and x > 0 for x in numbers):
-            self.fail(f"{value!r} must be two finite positive numbers A,B", param, ctx)
-        return tuple(numbers)
+from ._common import POSITIVE, Number, Numbers, emit, run_guarded
 
 
 @click.command("drag")
@@ -36,14 +18,14 @@ class _Pair(click.ParamType):
 )
 @click.option(
     "--semi-axes",
-    type=_Pair(),
+    type=Numbers(2, "A,B", positive=True),
     default="5e-6,0.5e-6",
     show_default=True,
     help="Spheroid semi-axes A,B (m), A along the symmetry axis, A >= B.",
 )
 @click.option(
     "--radii",
-    type=_Pair(),
+    type=Numbers(2, "A,B", positive=True),
     default="5e-6,0.25e-6",
     show_default=True,
     help="Torus centreline and tube radii CENTRE,TUBE (m).",

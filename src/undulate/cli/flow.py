@@ -4,51 +4,12 @@ from __future__ import annotations
 
 import click
 
-from ._common import COUNT, POSITIVE, Fail, Number, check_outputs, emit, run_guarded
-
-
-class _Grid(click.ParamType):
-    """X0,X1,Y0,Y1,NX,NY."""
-
-    name = "X0,X1,Y0,Y1,NX,NY"
-
-    def convert(self, value, param, ctx):
-        parts = str(value).split(",")
-        try:
-            numbers = [float(p) for p in parts]
-        except ValueError:
-            self.fail(f"{value!r} is not six numbers X0,X1,Y0,Y1,NX,NY", param, ctx)
-        if len(numbers) != 6:
-            self.fail(f"{value!r} must be six numbers X0,X1,Y0,Y1,NX,NY", param, ctx)
-        return tuple(numbers)
+from ._common import Number, Numbers, check_outputs, emit, run_guarded
+from ._hydro import build_gait_and_hydro, gait_and_hydro_options
 
 
 @click.command("flow")
-@click.argument(
-    "gait", type=click.Choice(["sinusoid", "travelling-wave", "crawl", "crawl-sinusoid", "swim"])
-)
-@click.option(
-    "--hydro",
-    type=click.Choice(["rft", "sbt", "stokeslets"]),
-    default="sbt",
-    show_default=True,
-    help="Model of the forces (rft: local drag forces, drawn as Stokeslets).",
-)
-@click.option("--viscosity", type=POSITIVE, default=1e-3, show_default=True, help="Pa s.")
-@click.option(
-    "--slenderness",
-    type=Number(low=0, high=0.2, low_open=True),
-    default=0.02,
-    show_default=True,
-    help="Body radius over length.",
-)
-@click.option("--radius-profile", type=click.Choice(["spheroidal", "uniform"]))
-@click.option("--wall-distance", type=POSITIVE, help="Stokeslets: body plane above a wall, m.")
-@click.option("--length", type=POSITIVE, default=1e-3, show_default=True, help="Body length, m.")
-@click.option("--frequency", type=POSITIVE, help="Hz (default per gait).")
-@click.option("--amplitude", type=POSITIVE, help="As in undulate simulate.")
-@click.option("--waves", type=POSITIVE, help="As in undulate simulate.")
-@click.option("--points", type=COUNT, default=41, show_default=True, help="Points per body.")
+@gait_and_hydro_options()
 @click.option(
     "--phase",
     type=Number(low=0, high=1),
@@ -58,7 +19,7 @@ class _Grid(click.ParamType):
 )
 @click.option(
     "--grid",
-    type=_Grid(),
+    type=Numbers(6, "X0,X1,Y0,Y1,NX,NY"),
     help="X0,X1,Y0,Y1,NX,NY in m (default: 1.5 body lengths square, 61 x 61).",
 )
 @click.option("--out", type=click.Path(dir_okay=True), help="Write the field (.nc or .zarr).")
@@ -82,30 +43,14 @@ def command(gait, **o):
 
 
 def _run(gait, o):
-    from .. import gaits
-    from ..hydro import LocalDrag, RegularizedStokeslets, SlenderBody
     from ..hydro.flow import check_grid, swimmer_flow
-    from ..hydro.swim import PlanarHydro
     from ..io import DATASET_FORMATS
     from ..io.output import FIGURE_FORMATS
     from ..summary import FLOW_UNITS
 
     check_outputs(out=(o["out"], DATASET_FORMATS), plot=(o["plot"], FIGURE_FORMATS))
-    if o["wall_distance"] is not None and o["hydro"] != "stokeslets":
-        raise Fail("--wall-distance needs --hydro stokeslets (the wall's image system)")
-    length, mu = o["length"], o["viscosity"]
-    radius = o["slenderness"] * length
-    default_f = 2.0 if gait == "swim" else 0.4 if gait.startswith("crawl") else 1.0
-    g = gaits.BUILTIN[gait](
-        length, o["frequency"] or default_f, o["points"], o["amplitude"], o["waves"]
-    )
-    model = {
-        "rft": lambda: LocalDrag.slender_body_limit(mu, length, radius),
-        "sbt": lambda: SlenderBody(mu),
-        "stokeslets": lambda: RegularizedStokeslets(mu, wall=o["wall_distance"] is not None),
-    }[o["hydro"]]()
-    profile = o["radius_profile"] or ("uniform" if o["hydro"] == "stokeslets" else "spheroidal")
-    hydro = PlanarHydro(model, radius, profile, o["wall_distance"])
+    g, hydro = build_gait_and_hydro(gait, o)
+    length = o["length"]
     frames = 100
     t = g.times(1, frames)
     frame = min(round(o["phase"] * frames), frames - 1)

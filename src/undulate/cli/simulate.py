@@ -232,10 +232,7 @@ def _run(ctx, gait, skeletons, o):
 def _gait(ctx, name, o):
     from .. import analysis, gaits
 
-    default_f = 2.0 if name == "swim" else 0.4 if name.startswith("crawl") else 1.0
-    g = gaits.BUILTIN[name](
-        o["length"], o["frequency"] or default_f, o["points"], o["amplitude"], o["waves"]
-    )
+    g = gaits.builtin(name, o["length"], o["frequency"], o["points"], o["amplitude"], o["waves"])
     hydro, medium = _hydro(ctx, o)
     if hydro is None:
         medium = choose_medium(ctx, o["wavelength"] or g.body_wavelength, o["length"])
@@ -270,26 +267,25 @@ def _hydro(ctx, o):
                 raise Fail(f"--{name.replace('_', '-')} needs --hydro sbt or stokeslets")
         return None, None
     from .. import media
-    from ..hydro import LocalDrag, RegularizedStokeslets, SlenderBody
-    from ..hydro.swim import PlanarHydro
+    from ..hydro.swim import planar_hydro
 
     for name in MEDIUM_OPTIONS - {"viscosity"}:
         if given(ctx, name):
             raise Fail(f"--{name.replace('_', '-')} is for --hydro rft (local drag)")
-    if o["wall_distance"] is not None and o["hydro"] != "stokeslets":
-        raise Fail("--wall-distance needs --hydro stokeslets (the wall's image system)")
     mu = o["viscosity"] or 1e-3
-    radius = o["slenderness"] * o["length"]
-    if o["hydro"] == "sbt":
-        model, profile = SlenderBody(mu), o["radius_profile"] or "spheroidal"
-    else:
-        model = RegularizedStokeslets(mu, wall=o["wall_distance"] is not None)
-        profile = o["radius_profile"] or "uniform"
-    local = LocalDrag.slender_body_limit(mu, o["length"], radius)
+    hydro = planar_hydro(
+        o["hydro"],
+        mu,
+        o["slenderness"] * o["length"],
+        o["length"],
+        o["radius_profile"],
+        o["wall_distance"],
+    )
+    local = planar_hydro("rft", mu, hydro.radius, o["length"]).model
     medium = media.ResistiveMedium(
         local.c_par, local.c_perp, mu, name=f"{o['hydro']} (labelled by its local limit)"
     )
-    return PlanarHydro(model, radius, profile, o["wall_distance"]), medium
+    return hydro, medium
 
 
 def _recording(ctx, path, o):

@@ -22,9 +22,11 @@ from .swimmers import (
 )
 from .waves import (
     BUILTIN,
+    DEFAULT_FREQUENCY,
     Gait,
     LateralSinusoid,
     TangentAngleGait,
+    builtin,
     celegans_crawl,
     celegans_crawl_idealised,
     celegans_swim,
@@ -33,6 +35,7 @@ from .waves import (
 
 __all__ = [
     "BUILTIN",
+    "DEFAULT_FREQUENCY",
     "FAMILIES",
     "Gait",
     "LateralSinusoid",
@@ -42,6 +45,7 @@ __all__ = [
     "ShapeFamily",
     "TangentAngleGait",
     "ThreeSphere",
+    "builtin",
     "celegans_crawl",
     "celegans_crawl_idealised",
     "celegans_swim",

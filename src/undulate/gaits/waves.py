@@ -350,3 +350,17 @@ BUILTIN = {
         theta_amplitude=_pick(amplitude, 1.1),
     ),
 }
+
+
+#: Default undulation frequency of each built-in gait (Hz): C. elegans swims at about
+#: 2 Hz and crawls at about 0.4 Hz; the abstract waves at 1 Hz.
+DEFAULT_FREQUENCY = {"swim": 2.0, "crawl": 0.4, "crawl-sinusoid": 0.4}
+
+
+def builtin(name, length, frequency=None, n_points=65, amplitude=None, waves=None) -> Gait:
+    """The built-in gait ``name`` (see :data:`BUILTIN`) with its default frequency
+    where ``frequency`` is None."""
+    if name not in BUILTIN:
+        raise ParameterError(f"gait must be one of {sorted(BUILTIN)}, got {name!r}")
+    f = frequency or DEFAULT_FREQUENCY.get(name, 1.0)
+    return BUILTIN[name](length, f, n_points, amplitude, waves)

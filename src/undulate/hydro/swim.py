@@ -55,36 +55,43 @@ def step_nodes(a: np.ndarray, b: np.ndarray, radius: float, profile: str, height
     return nodes, np.hstack([mid_b - mid_a, zeros])
 
 
-def _kept(n: int, held: bool) -> np.ndarray:
-    """Indices kept from the (3N + 6) system: U_x, U_y, Omega_z and their balances, with
-    the x, y parts of each node's force and velocity (free planar body) or all three
-    (body held in its plane near a wall)."""
+#: The rigid motions of a free planar body: U_x, U_y, Omega_z (of U_x..U_z, Omega_x..z).
+PLANAR_MOTIONS = (0, 1, 5)
+
+
+def _kept(n: int, held: bool, motions=PLANAR_MOTIONS) -> np.ndarray:
+    """Indices kept from the (3N + 6) system: the free rigid ``motions`` and their
+    balances, with the x, y parts of each node's force and velocity (free planar body)
+    or all three (body held in its plane near a wall)."""
     nodes = np.arange(3 * n) if held else np.arange(3 * n).reshape(n, 3)[:, :2].ravel()
-    return np.concatenate([nodes, 3 * n + np.array([0, 1, 5])])
+    return np.concatenate([nodes, 3 * n + np.asarray(motions, dtype=int)])
 
 
-def _step_system(nodes: FilamentNodes, displacement: np.ndarray, model, centre, held) -> tuple:
+def _step_system(
+    nodes: FilamentNodes, displacement: np.ndarray, model, centre, held, motions=PLANAR_MOTIONS
+) -> tuple:
     n = len(nodes.weights)
     M = np.zeros((3 * n + 6, 3 * n + 6))
     J = rigid_motion_map(nodes.nodes, centre)
     M[: 3 * n, : 3 * n] = model.mobility(nodes)
     M[: 3 * n, 3 * n :] = -J
     M[3 * n :, : 3 * n] = J.T * np.repeat(nodes.weights, 3)
-    keep = _kept(n, held)
+    keep = _kept(n, held, motions)
     rhs = np.concatenate([displacement.ravel(), np.zeros(6)])
     return M[np.ix_(keep, keep)], rhs[keep]
 
 
-def step_forces(a: np.ndarray, b: np.ndarray, hydro) -> tuple:
+def step_forces(a: np.ndarray, b: np.ndarray, hydro, centre=None, motions=PLANAR_MOTIONS) -> tuple:
     """One step from polyline ``a`` to ``b`` (m) in ``hydro`` (a :class:`PlanarHydro`):
     its force nodes, their forces per unit weight ``(N, 3)`` (N/m times the step's
     duration; the z parts are those holding a body in its plane near a wall) and the
-    step's twist (U_x, U_y, Omega_z) about the centre of ``a``."""
+    step's free rigid ``motions`` about ``centre`` (default the centre of ``a``; a
+    tethered body frees fewer motions, see :mod:`undulate.hydro.pump`)."""
     held = hydro.wall_distance is not None
     height = hydro.wall_distance or 0.0
     nodes, shift = step_nodes(a, b, hydro.radius, hydro.profile, height)
-    centre = np.append(a.mean(axis=0), height)
-    M, rhs = _step_system(nodes, shift, hydro.model, centre, held)
+    c = np.append(a.mean(axis=0) if centre is None else centre, height)
+    M, rhs = _step_system(nodes, shift, hydro.model, c, held, motions)
     x = np.linalg.solve(M, rhs)
     n, width = len(nodes.weights), 3 if held else 2
     forces = np.zeros((n, 3))
@@ -185,3 +192,30 @@ class PlanarHydro:
             "wall_distance": self.wall_distance,
             "viscosity": getattr(self.model, "viscosity", None),
         }
+
+
+#: Hydrodynamic models of planar gaits by name.
+PLANAR_MODELS = ("rft", "sbt", "stokeslets")
+
+
+def planar_hydro(
+    name: str, viscosity: float, radius: float, length: float, profile=None, wall_distance=None
+) -> PlanarHydro:
+    """The :class:`PlanarHydro` of model ``name`` for a body of ``length`` and maximum
+    ``radius`` (m): ``rft`` the consistent local coefficients (slender-body limit),
+    ``sbt`` slender-body theory (spheroidal profile by default), ``stokeslets``
+    regularized Stokeslets (uniform profile by default; with ``wall_distance``, above
+    the wall z = 0)."""
+    from .models import LocalDrag, RegularizedStokeslets, SlenderBody
+
+    if name not in PLANAR_MODELS:
+        raise ParameterError(f"hydro must be one of {PLANAR_MODELS}, got {name!r}")
+    if wall_distance is not None and name != "stokeslets":
+        raise ParameterError("a wall distance needs --hydro stokeslets (the wall's image system)")
+    model = {
+        "rft": lambda: LocalDrag.slender_body_limit(viscosity, length, radius),
+        "sbt": lambda: SlenderBody(viscosity),
+        "stokeslets": lambda: RegularizedStokeslets(viscosity, wall=wall_distance is not None),
+    }[name]()
+    default = "uniform" if name == "stokeslets" else "spheroidal"
+    return PlanarHydro(model, radius, profile or default, wall_distance)
