@@ -570,3 +570,31 @@ def test_cilia_pump_only_with_an_asymmetric_beat():
     assert row["efficiency"] > 0 and row["power"] > 0
     with pytest.raises(InputError, match="overlap"):
         cilia_carpet(cilia=2, spacing=0.3e-6, **kwargs)
+
+
+def test_pump_and_cilia_commands():
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    runner = CliRunner()
+    args = ["pump", "--gait", "swim", "--frames-per-cycle", "30", "--json"]
+    clamped = json.loads(runner.invoke(main, args).output)
+    assert clamped["anchor_force"][0] > 0 and clamped["flow_rate"] is None
+    assert clamped["units"]["anchor_force"] == "N" and clamped["units"]["hydro.radius"] == "m"
+    wall = runner.invoke(
+        main, [*args, "--hydro", "stokeslets", "--wall-distance", "5e-5", "--points", "61"]
+    )
+    assert wall.exit_code == 0, wall.output
+    near = json.loads(wall.output)
+    assert near["flow_rate"] < 0  # a tethered swimmer pushes the fluid backwards
+    cilia = runner.invoke(
+        main, ["cilia", "--cilia", "2", "--radius", "0.2e-6", "--phases", "20", "--json"]
+    )
+    assert cilia.exit_code == 0, cilia.output
+    result = json.loads(cilia.output)
+    assert result["flow_rate_per_width"] > 0 and result["units"]["flow_rate_per_width"] == "m2 s-1"
+    bad = runner.invoke(main, ["cilia", "--beat-asymmetry", "1.5"])
+    assert bad.exit_code == 2 and "beat-asymmetry" in bad.output

@@ -424,3 +424,24 @@ FLOW_UNITS = {
     "out": "1",
     "plot": "1",
 }
+
+
+#: ``undulate pump``.
+PUMP_UNITS = {
+    "anchor": "1",
+    "anchor_force": "N",
+    "anchor_torque": "N m",
+    "power": "W",
+    "flow_rate": "m3 s-1",
+    **{k: v for k, v in FLOW_UNITS.items() if k.startswith("hydro.")},
+    **{k: v for k, v in SIMULATE_UNITS.items() if k.startswith("gait.")},
+}
+
+#: ``undulate cilia``.
+CILIA_UNITS = {
+    "cilia": "1",
+    "flow_rate": "m3 s-1",
+    "flow_rate_per_width": "m2 s-1",
+    "power": "W",
+    "efficiency": "1",
+}

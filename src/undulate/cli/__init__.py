@@ -59,6 +59,8 @@ def main(ctx, debug):
       undulate sperm --json                             # sea-urchin sperm, beating tail
       undulate drag --body torus --hydro sbt --json     # Stokes drag, non-local models
       undulate flow swim --hydro sbt --plot flow.png    # streamlines around a swimmer
+      undulate pump --gait swim --anchor clamped --json # a tethered worm's pull
+      undulate cilia --cilia 5 --spacing 4e-6 --json    # cilia pumping along a wall
       undulate run-tumble --json                        # E. coli population, D_eff
       undulate tracks cells.csv --units um --json       # runs and tumbles in 3D tracks
       undulate sweep spec.toml --store out.zarr         # many points on Dask, resumable
@@ -74,9 +76,11 @@ def main(ctx, debug):
 
 from . import (  # noqa: E402
     bacterium,
+    cilia,
     drag,
     estimate,
     flow,
+    pump,
     reproduce,
     run_tumble,
     simulate,
@@ -96,6 +100,8 @@ for _module in (
     sperm,
     drag,
     flow,
+    pump,
+    cilia,
     run_tumble,
     tracks,
     sweep,

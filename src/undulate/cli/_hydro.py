@@ -10,12 +10,18 @@ from ._common import COUNT, POSITIVE, Number
 GAITS = ("sinusoid", "travelling-wave", "crawl", "crawl-sinusoid", "swim")
 
 
-def gait_and_hydro_options(default_hydro: str = "sbt"):
-    """Decorator adding GAIT and the body and model options to a command."""
+def gait_and_hydro_options(default_hydro: str = "sbt", gait_option: bool = False):
+    """Decorator adding GAIT (an argument, or ``--gait`` with ``gait_option``) and the
+    body and model options to a command."""
 
     def decorate(command):
+        gait = (
+            click.option("--gait", type=click.Choice(GAITS), default="swim", show_default=True)
+            if gait_option
+            else click.argument("gait", type=click.Choice(GAITS))
+        )
         options = [
-            click.argument("gait", type=click.Choice(GAITS)),
+            gait,
             click.option(
                 "--hydro",
                 type=click.Choice(["rft", "sbt", "stokeslets"]),
