@@ -598,3 +598,38 @@ def test_pump_and_cilia_commands():
     assert result["flow_rate_per_width"] > 0 and result["units"]["flow_rate_per_width"] == "m2 s-1"
     bad = runner.invoke(main, ["cilia", "--beat-asymmetry", "1.5"])
     assert bad.exit_code == 2 and "beat-asymmetry" in bad.output
+
+
+def test_H17_H18_taylor_sheet_fourth_order_coefficient():
+    """Spectral 2D Stokes: the fitted eps^4 coefficient of U/c is Taylor's -19/32 to
+    1e-3 for the inextensible sheet; a transverse-only sheet shares the eps^2/2 term but
+    not the eps^4 one; the solve converges spectrally in the modes."""
+    from undulate.hydro.sheet import sheet_speed
+
+    eps = np.array([0.05, 0.1, 0.15, 0.2, 0.25])
+    fits = {}
+    for kinematics in ("inextensible", "transverse"):
+        results = [sheet_speed(e, kinematics, 24) for e in eps]
+        speed = np.array([r["speed_over_wave_speed"] for r in results])
+        assert max(r["change_from_half_the_modes"] for r in results) < 1e-11
+        assert max(r["residual"] for r in results) < 1e-12
+        remainder = (speed - 0.5 * eps**2) / eps**4
+        fits[kinematics] = np.polyfit(eps**2, remainder, 2)[-1]
+        np.testing.assert_allclose(speed[0] / (0.5 * eps[0] ** 2), 1.0, atol=0.01)
+    assert fits["inextensible"] == pytest.approx(-19 / 32, rel=1e-3)
+    assert abs(fits["transverse"] / (-19 / 32) - 1) > 0.1
+
+
+def test_sheet_command():
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    out = CliRunner().invoke(main, ["sheet", "--amplitude-wavenumber", "0.1", "--json"])
+    result = json.loads(out.output)
+    assert result["speed_over_wave_speed"] == pytest.approx(result["taylor"], rel=2e-4)
+    assert result["modes"] == 24
+    bad = CliRunner().invoke(main, ["sheet", "--amplitude-wavenumber", "2"])
+    assert bad.exit_code == 2

@@ -445,3 +445,14 @@ CILIA_UNITS = {
     "power": "W",
     "efficiency": "1",
 }
+
+
+#: ``undulate sheet`` (all dimensionless).
+SHEET_UNITS = {
+    "speed_over_wave_speed": "1",
+    "taylor": "1",
+    "modes": "1",
+    "change_from_half_the_modes": "1",
+    "residual": "1",
+    "amplitude_wavenumber": "1",
+}
