@@ -74,3 +74,26 @@ def test_slender_theory_rejects_fat_bodies():
         theory.cox_coefficients(1e-3, 1e-3, 2e-3)
     with pytest.raises(ParameterError, match="viscosity"):
         theory.lighthill_coefficients(-1, 1e-5, 1e-3)
+
+
+def test_peristaltic_pumping_closed_form_against_quadrature():
+    """Shapiro-Jaffrin-Weinberg: the closed-form integrals against quadrature of the
+    lubrication pressure gradient, and the free-pumping flow 3 phi^2 / (2 + phi^2)."""
+    import numpy as np
+    import pytest
+
+    from undulate.theory import peristaltic_pressure_rise
+
+    mu, c, a, lam = 1e-3, 1e-3, 1e-4, 1e-3
+    for phi in (0.2, 0.5, 0.8):
+        x = np.linspace(0, lam, 20001)
+        h = a * (1 + phi * np.sin(2 * np.pi * x / lam))
+        for flow in (0.0, 0.3 * c * a, 1.5 * c * a):
+            q = flow - 2 * c * a
+            dpdx = -3 * mu * (q + 2 * c * h) / (2 * h**3)
+            numeric = np.trapezoid(dpdx, x)
+            assert peristaltic_pressure_rise(flow, phi, mu, c, a, lam) == pytest.approx(
+                numeric, rel=1e-6
+            )
+        free = 2 * c * a * 3 * phi**2 / (2 + phi**2)
+        assert abs(peristaltic_pressure_rise(free, phi, mu, c, a, lam)) < 1e-9 * mu * c * lam / a**2

@@ -217,3 +217,28 @@ def sphere_wall_drag_parallel(height_over_radius):
     + 1/8 xi^3 - 45/256 xi^4 - 1/16 xi^5)``; accurate to about 1% down to h = 1.5 a."""
     xi = 1.0 / float(height_over_radius)
     return 1.0 / (1 - 9 / 16 * xi + xi**3 / 8 - 45 / 256 * xi**4 - xi**5 / 16)
+
+
+def peristaltic_pressure_rise(
+    mean_flow, amplitude_ratio, viscosity, wave_speed, half_width, wavelength
+):
+    """Pressure rise per wavelength (Pa) of long-wavelength peristalsis in a 2D channel
+    whose walls are ``+-h``, ``h = a (1 + phi sin(2 pi (x - c t) / lambda))``, pumping a
+    time-mean flow ``mean_flow`` (m^2/s per unit depth), by lubrication theory
+    (Shapiro, Jaffrin & Weinberg 1969, J. Fluid Mech. 37, 799; our derivation):
+
+        wave frame: q = -2 c h - (2 h^3 / 3 mu) dp/dx   (steady, walls at speed -c)
+        Delta p = -(3 mu / 2) (q I_3 + 2 c I_2),   I_n = int_0^lambda h^-n dx,
+        I_2 = lambda / (a^2 (1 - phi^2)^{3/2}),
+        I_3 = lambda (1 + phi^2 / 2) / (a^3 (1 - phi^2)^{5/2}),
+        mean_flow = q + 2 c a.
+
+    Free pumping (Delta p = 0) gives ``mean_flow / (2 c a) = 3 phi^2 / (2 + phi^2)``."""
+    phi = float(amplitude_ratio)
+    if not 0 <= phi < 1:
+        raise ParameterError(f"the amplitude ratio b/a must be in [0, 1), got {amplitude_ratio!r}")
+    a, c, lam = half_width, wave_speed, wavelength
+    i2 = lam / (a**2 * (1 - phi**2) ** 1.5)
+    i3 = lam * (1 + phi**2 / 2) / (a**3 * (1 - phi**2) ** 2.5)
+    q = np.asarray(mean_flow, dtype=float) - 2 * c * a
+    return -1.5 * viscosity * (q * i3 + 2 * c * i2)
