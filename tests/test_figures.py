@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -101,3 +102,34 @@ def test_run_and_tumble_figure(tmp_path):
 def test_tumble_detector_figure(tmp_path):
     summary = load("tumble-detector").make(tmp_path, tracks=80, rates=(15.0,))
     assert summary["recall_at_15_Hz"] > 0.8 and summary["precision_at_15_Hz"] > 0.8
+
+
+def test_flow_fields_figure(tmp_path):
+    summary = load("flow-fields").make(tmp_path, grid=31)
+    assert summary["worm_far_field_ratio_4L_over_8L"] == pytest.approx(4.0, rel=0.05)
+    assert 100e-6 < summary["sperm_body_speed"] < 300e-6  # sea-urchin sperm swim ~190 um/s
+    assert all(Path(p).exists() for p in summary["files"])
+
+
+def test_rft_error_figure(tmp_path):
+    summary = load("rft-error").make(tmp_path, slenderness=(0.005, 0.02), waves=(1.0, 2.5))
+    assert abs(summary["consistent_error_slender_one_wave"]) < 0.1
+    assert summary["consistent_error_thick_many_waves"] > 0.2
+
+
+def test_tethered_worm_figure(tmp_path):
+    summary = load("tethered-worm").make(tmp_path, frames=20)
+    assert summary["anchor_force_at_K_1"] < 1e-12 and summary["anchor_force_rises_with_K"]
+    assert max(summary["clamped_force_vs_R_xi_relative_error"].values()) < 1e-6
+
+
+def test_cilia_figure(tmp_path):
+    summary = load("cilia").make(tmp_path, phases=20)
+    assert summary["flow_grows_with_asymmetry"]
+    assert summary["reciprocal_over_asymmetric_flow"] < 0.1
+    assert summary["row_per_cilium_over_lone_at_closest"] < 1
+
+
+def test_peristalsis_figure(tmp_path):
+    summary = load("peristalsis").make(tmp_path)
+    assert summary["closed_form_vs_quadrature_max_error"] < 1e-9

@@ -17,7 +17,11 @@ COST = {
     "gait": 44.0,
     "tumble-detector": 17.0,
     "niebur-erdos": 12.0,
+    "cilia": 8.7,
     "run-and-tumble": 8.4,
+    "flow-fields": 3.9,
+    "tethered-worm": 3.3,
+    "rft-error": 2.6,
     "gray-hancock": 4.3,
     "geometric-phase": 2.3,
 }

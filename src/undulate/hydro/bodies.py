@@ -160,9 +160,20 @@ class Filament:
         return cls(pts, profile_radius(s - 0.5 * total, total, radius, profile))
 
 
-def profile_radius(s_centred, length, radius, profile: str) -> np.ndarray:
+def profile_radius(s_centred, length, radius, profile) -> np.ndarray:
     """Radius at arclengths ``s_centred`` from the middle of a filament of ``length``:
-    ``spheroidal`` ``radius sqrt(1 - 4 s^2 / length^2)`` or ``uniform``."""
+    ``spheroidal`` ``radius sqrt(1 - 4 s^2 / length^2)``, ``uniform``, or ``profile``
+    itself when it is an array of radii relative to ``radius``, one per segment (a
+    head on a tail, a taper)."""
+    if not isinstance(profile, str):
+        relative = np.asarray(profile, dtype=float)
+        s = np.asarray(s_centred, dtype=float)
+        if relative.shape != s.shape or not np.all(np.isfinite(relative) & (relative > 0)):
+            raise InputError(
+                f"a radius profile array needs one finite value > 0 per segment ({s.shape}), "
+                f"got shape {relative.shape}"
+            )
+        return radius * relative
     if profile not in PROFILES:
         raise ParameterError(f"radius profile must be one of {PROFILES}, got {profile!r}")
     s = np.asarray(s_centred, dtype=float)

@@ -168,13 +168,13 @@ class PlanarHydro:
 
     model: Hydrodynamics
     radius: float
-    profile: str = "spheroidal"
+    profile: object = "spheroidal"  # a name in PROFILES, or per-segment radii / radius
     wall_distance: float | None = None
 
     def __post_init__(self):
         _check_model(self.model)
         require_positive("radius", self.radius)
-        if self.profile not in PROFILES:
+        if isinstance(self.profile, str) and self.profile not in PROFILES:
             raise ParameterError(f"radius profile must be one of {PROFILES}, got {self.profile!r}")
         if self.wall_distance is not None:
             require_positive("wall_distance", self.wall_distance)
@@ -188,7 +188,7 @@ class PlanarHydro:
         return {
             "model": self.model.name,
             "radius": self.radius,
-            "radius_profile": self.profile,
+            "radius_profile": self.profile if isinstance(self.profile, str) else "given",
             "wall_distance": self.wall_distance,
             "viscosity": getattr(self.model, "viscosity", None),
         }
