@@ -1,8 +1,9 @@
 """Throughput of the non-local Stokes models: node-steps per second of a free swimmer
 (a travelling wave, theta0 = 1 rad, one wave, a/L = 0.02) in local drag through the
 (3N+6) system, slender-body theory and regularized Stokeslets, beside the planar
-local-drag solver on the same shapes, all in this run; and the dense resistance of a
-sphere of blobs against its node count.
+local-drag solver on the same shapes, all in this run; and the resistance of a sphere
+of blobs against its node count by the dense LU and by preconditioned GMRES (direct
+product; with fmm3dpy also the FMM product), with the fitted crossover size.
 
     python benchmarks/bench_hydro.py [--json]
 """
@@ -18,6 +19,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--steps", type=int, default=40)
+    parser.add_argument("--sphere-nodes", type=int, nargs="+", default=[1000, 2000, 3000])
     args = parser.parse_args()
 
     from undulate.gaits.waves import travelling_wave
@@ -57,13 +59,31 @@ def main() -> None:
             row["sbt_node_steps_per_s"] / row["planar_local_drag_node_steps_per_s"]
         )
         report[f"swimmer_{segments}_segments"] = row
-    sphere = {}
-    for nodes in (500, 1000, 2000):
-        body = Surface.sphere(1.0, nodes)
-        model = RegularizedStokeslets(mu)
-        resistance(body, model)
-        sphere[f"seconds_{nodes}_nodes"] = best_time(lambda b=body, m=model: resistance(b, m), 1)
-    report["sphere_resistance_dense"] = sphere
+    import numpy as np
+
+    from undulate.hydro.iterative import fmm_available
+
+    sphere, sizes = {}, np.array(args.sphere_nodes)
+    model = RegularizedStokeslets(mu)
+    methods = ["dense", "gmres"] + (["fmm"] if fmm_available() else [])
+    times = {m: [] for m in methods}
+    for nodes in sizes:
+        body = Surface.sphere(1.0, int(nodes))
+        for method in methods:
+            if method == "fmm" and nodes > sizes[0]:
+                continue  # FMM3D's per-product overhead: one size shows it
+            times[method].append(
+                best_time(lambda b=body, m=method: resistance(b, model, method=m), 1)
+            )
+            sphere[f"{method}_seconds_{nodes}_nodes"] = times[method][-1]
+    dense = np.polyfit(np.log(sizes), np.log(times["dense"]), 1)
+    gmres = np.polyfit(np.log(sizes), np.log(times["gmres"]), 1)
+    sphere["dense_exponent"], sphere["gmres_exponent"] = float(dense[0]), float(gmres[0])
+    if dense[0] > gmres[0]:
+        sphere["fitted_crossover_nodes"] = float(
+            np.exp((gmres[1] - dense[1]) / (dense[0] - gmres[0]))
+        )
+    report["sphere_resistance"] = sphere
     emit_report(report, args.json)
 
 

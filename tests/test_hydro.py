@@ -633,3 +633,25 @@ def test_sheet_command():
     assert result["modes"] == 24
     bad = CliRunner().invoke(main, ["sheet", "--amplitude-wavenumber", "2"])
     assert bad.exit_code == 2
+
+
+def test_the_matrix_free_path_agrees_with_the_dense_solve():
+    """Preconditioned GMRES on the compiled O(N^2) product gives the dense resistance
+    of a filament of blobs (condition number ~1e5) and a sphere to 1e-7; the FMM product
+    (fmm3dpy) matches the direct one to the near-field cutoff's accuracy."""
+    from undulate.hydro.iterative import StokesletOperator, fmm_available
+
+    model = RegularizedStokeslets(MU)
+    for body in (Filament.straight(1.0, 0.002, 800, "uniform"), Surface.sphere(1.0, 600)):
+        dense = resistance(body, model, method="dense")
+        iterative = resistance(body, model, method="gmres")
+        np.testing.assert_allclose(iterative, dense, rtol=0, atol=1e-7 * np.abs(dense).max())
+    if not fmm_available():
+        pytest.skip("fmm3dpy is not installed (pip install 'undulate[fast]')")
+    body = Filament.straight(1.0, 0.002, 800, "uniform")
+    f = np.random.default_rng(0).normal(size=3 * 800)
+    direct = StokesletOperator(body, model, "direct").matvec(f)
+    fmm = StokesletOperator(body, model, "fmm", cutoff=30.0).matvec(f)
+    assert np.abs(fmm - direct).max() < 1e-4 * np.abs(direct).max()
+    with pytest.raises(ParameterError, match="regularized Stokeslets in free space"):
+        resistance(body, SlenderBody(MU), method="gmres")

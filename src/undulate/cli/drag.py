@@ -49,10 +49,11 @@ from ._common import POSITIVE, Number, Numbers, emit, run_guarded
 @click.option("--viscosity", type=POSITIVE, default=1e-3, show_default=True, help="Pa s.")
 @click.option(
     "--nodes",
-    type=Number(low=2, high=5000, integer=True),
+    type=Number(low=2, high=100_000, integer=True),
     default=200,
     show_default=True,
-    help="Force nodes (segments of a filament; points of a spheroid's surface in stokeslets).",
+    help="Force nodes (segments of a filament; points of a spheroid's surface in "
+    "stokeslets; above 8000 regularized Stokeslets are solved matrix-free by GMRES).",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON (SI).")
 def command(**o):

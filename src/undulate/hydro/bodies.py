@@ -17,8 +17,9 @@ from ..errors import InputError, ParameterError, require_positive
 
 #: Radius profiles of a straight or curved open filament.
 PROFILES = ("spheroidal", "uniform")
-#: Most force nodes of a dense body (the matrix is 72 N^2 bytes: 1.8 GB at 5000).
-MAX_NODES = 5000
+#: Most force nodes of a body (the dense mobility is 72 N^2 bytes: see
+#: ``models.MAX_DENSE_NODES``; larger bodies take the matrix-free path).
+MAX_NODES = 100_000
 
 
 @dataclass(frozen=True)

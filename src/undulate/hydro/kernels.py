@@ -219,3 +219,48 @@ def blake_velocity(y, x, g, eps, out):
             )
             for a in range(3):
                 out[k, a] += block[a, 0] * g[j, 0] + block[a, 1] * g[j, 1] + block[a, 2] * g[j, 2]
+
+
+@njit(cache=True, parallel=True)
+def stokeslet_apply(x, g, eps, out):
+    """Matrix-free ``8 pi mu u_i = sum_j S_eps_j(x_i - x_j) g_j`` at the nodes
+    themselves (forces ``g`` on the fluid), O(N^2) work and O(N) memory."""
+    for i in prange(x.shape[0]):
+        ux = 0.0
+        uy = 0.0
+        uz = 0.0
+        for j in range(x.shape[0]):
+            rx = x[i, 0] - x[j, 0]
+            ry = x[i, 1] - x[j, 1]
+            rz = x[i, 2] - x[j, 2]
+            e2 = eps[j] * eps[j]
+            r2 = rx * rx + ry * ry + rz * rz
+            d = (r2 + e2) ** 1.5
+            a = (r2 + 2.0 * e2) / d
+            dot = (rx * g[j, 0] + ry * g[j, 1] + rz * g[j, 2]) / d
+            ux += a * g[j, 0] + dot * rx
+            uy += a * g[j, 1] + dot * ry
+            uz += a * g[j, 2] + dot * rz
+        out[i, 0] = ux
+        out[i, 1] = uy
+        out[i, 2] = uz
+
+
+@njit(cache=True)
+def near_corrections(x, eps, pairs, out):
+    """``S_eps(r) - S_0(r)`` (3x3 per pair, the regularized minus the singular
+    Stokeslet, which a fast multipole method sums) for the node pairs ``(i, j)`` closer
+    than the cutoff, into ``out`` ``(pairs, 3, 3)``."""
+    for p in range(pairs.shape[0]):
+        i, j = pairs[p, 0], pairs[p, 1]
+        r = (x[i, 0] - x[j, 0], x[i, 1] - x[j, 1], x[i, 2] - x[j, 2])
+        r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
+        e2 = eps[j] * eps[j]
+        d = (r2 + e2) ** 1.5
+        s3 = r2**1.5
+        for a in range(3):
+            for b in range(3):
+                eye = 1.0 if a == b else 0.0
+                regular = ((r2 + 2.0 * e2) * eye + r[a] * r[b]) / d
+                singular = (r2 * eye + r[a] * r[b]) / s3
+                out[p, a, b] = regular - singular

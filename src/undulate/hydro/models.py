@@ -20,6 +20,9 @@ from ..errors import InputError, ParameterError, require_positive
 from . import kernels
 from .bodies import Filament, FilamentNodes, Surface
 
+#: Most nodes of a dense mobility (72 N^2 bytes: 4.6 GB at 8000).
+MAX_DENSE_NODES = 8000
+
 #: Smallest surface blob, in node spacings (below it the blobs do not overlap).
 MIN_SURFACE_BLOB = 0.2
 
@@ -99,6 +102,7 @@ class SlenderBody:
 
     def mobility(self, body) -> np.ndarray:
         body = filament_nodes(body, self.name)
+        require_dense_size(len(body.weights), self.name)
         s, h, a = body.arclength, body.weights, body.radius
         length = body.length
         if body.closed:
@@ -165,6 +169,7 @@ class RegularizedStokeslets:
         if not isinstance(body, Surface):
             body = filament_nodes(body, self.name)
         x = np.ascontiguousarray(body.nodes, dtype=float)
+        require_dense_size(len(x), self.name)
         A = np.empty((3 * len(x), 3 * len(x)))
         w = np.ascontiguousarray(body.weights, float)
         if self.wall:
@@ -174,6 +179,16 @@ class RegularizedStokeslets:
             kernels.stokeslet_mobility(x, w, eps, A)
         A /= 8 * np.pi * self.viscosity
         return A
+
+
+def require_dense_size(n: int, model: str) -> None:
+    """Refuse a dense mobility too large for memory, naming the way out."""
+    if n > MAX_DENSE_NODES:
+        raise ParameterError(
+            f"a dense {model} mobility of {n} nodes needs {72 * n * n / 1e9:.1f} GB (at most "
+            f"{MAX_DENSE_NODES} nodes): use method='gmres' (regularized Stokeslets in free "
+            "space) or fewer nodes"
+        )
 
 
 def filament_nodes(body, model: str) -> FilamentNodes:

@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, ParameterError
 from . import kernels
-from .models import Hydrodynamics, RegularizedStokeslets, require_above_wall
+from .models import MAX_DENSE_NODES, Hydrodynamics, RegularizedStokeslets, require_above_wall
 
 
 def rigid_motion_map(nodes: np.ndarray, centre) -> np.ndarray:
@@ -39,16 +39,41 @@ def rigid_motion_map(nodes: np.ndarray, centre) -> np.ndarray:
     return J.reshape(3 * n, 6)
 
 
-def resistance(body, model: Hydrodynamics, centre=(0.0, 0.0, 0.0)) -> np.ndarray:
+#: Above this many nodes ``resistance(method="auto")`` solves free-space regularized
+#: Stokeslets by GMRES: where the dense matrix no longer fits (on two cores GMRES is
+#: 5-8x slower than the LU up to 3000 nodes, ``benchmarks/bench_hydro.py``; its gain is
+#: memory, O(N) instead of 72 N^2 bytes).
+DENSE_NODES = MAX_DENSE_NODES
+METHODS = ("auto", "dense", "gmres", "fmm")
+
+
+def resistance(
+    body, model: Hydrodynamics, centre=(0.0, 0.0, 0.0), method: str = "auto"
+) -> np.ndarray:
     """The 6x6 grand resistance of a rigid body about ``centre``: ``(F, T) = -R (U,
     Omega)`` (blocks in N s/m, N s, N s m). A filament's centreline of forces cannot
     resist spinning about its own tangent, so for filaments in a model with a viscosity
     the local rotlet torque ``4 pi mu a^2`` per length about the tangent is added (the
-    slender-body result; it gives Chwang & Wu's axial torque of a slender spheroid)."""
+    slender-body result; it gives Chwang & Wu's axial torque of a slender spheroid).
+
+    ``method``: ``dense`` (LU of the mobility), ``gmres`` or ``fmm`` (matrix-free, for
+    free-space regularized Stokeslets: :mod:`undulate.hydro.iterative`), or ``auto``
+    (GMRES above :data:`DENSE_NODES` nodes where it applies)."""
     _check_model(model)
-    A = model.mobility(body)
+    if method not in METHODS:
+        raise ParameterError(f"method must be one of {METHODS}, got {method!r}")
     J = rigid_motion_map(body.nodes, centre)
-    f = np.linalg.solve(A, J)  # forces per unit weight for the six unit motions
+    iterative = isinstance(model, RegularizedStokeslets) and not model.wall
+    if method == "auto":
+        method = "gmres" if iterative and len(body.weights) > DENSE_NODES else "dense"
+    if method == "dense":
+        f = np.linalg.solve(model.mobility(body), J)  # forces per unit weight, six motions
+    elif not iterative:
+        raise ParameterError(f"method {method!r} is for regularized Stokeslets in free space")
+    else:
+        from .iterative import solve_mobility
+
+        f, _, _ = solve_mobility(body, model, J, "direct" if method == "gmres" else "fmm")
     R = -(J.T * np.repeat(body.weights, 3)) @ f
     mu = getattr(model, "viscosity", None)
     if mu is not None and hasattr(body, "tangents"):
