@@ -655,3 +655,57 @@ def test_the_matrix_free_path_agrees_with_the_dense_solve():
     assert np.abs(fmm - direct).max() < 1e-4 * np.abs(direct).max()
     with pytest.raises(ParameterError, match="regularized Stokeslets in free space"):
         resistance(body, SlenderBody(MU), method="gmres")
+
+
+def test_a_3d_filament_in_local_drag_matches_the_3d_core_and_swims_in_every_model():
+    """A non-planar wave r = (s, b sin(ks - wt), b sin(2ks - wt)) (not a rigid rotation,
+    as a uniformly rotating helix would be): local drag in the (3N + 6) system equals
+    the 3D core's element solve (solve_body3d) step by step; in SBT and regularized
+    Stokeslets the filament swims, with residuals at round-off."""
+    from undulate.bodies3d import slender_body
+    from undulate.hydro.swim import step_nodes, swim_filament3d
+    from undulate.solver.core3d import solve_body3d
+
+    s = np.linspace(0.0, 1.0, 61)
+    phases = np.linspace(0, 2 * np.pi, 21)
+    k, b = 2 * np.pi, 0.08
+    points = np.stack(
+        [np.column_stack([s, b * np.sin(k * s - p), b * np.sin(2 * k * s - p)]) for p in phases]
+    )
+    local = LocalDrag(1.0, 1.8)
+    ours = swim_filament3d(points, local, 0.01)
+    steps = [step_nodes(points[i], points[i + 1], 0.01, "spheroidal") for i in range(20)]
+    body = slender_body(
+        np.stack([n.nodes for n, _ in steps]),
+        np.stack([n.tangents for n, _ in steps]),
+        np.stack([n.weights for n, _ in steps]),
+        1.0,
+        1.8,
+        velocities=np.stack([d for _, d in steps]),
+    )
+    core = solve_body3d(body)
+    np.testing.assert_allclose(ours["twists"], core.twists, rtol=1e-9, atol=1e-12)
+    assert abs(core.twists[:, 0].sum()) > 1e-3  # it swims along x
+    for model, profile, radius in (
+        (SlenderBody(MU), "spheroidal", 0.01),
+        (RegularizedStokeslets(MU), "uniform", 0.02),
+    ):
+        result = swim_filament3d(points, model, radius, profile)
+        assert result["residual_force"].max() < 1e-12 and result["residual_torque"].max() < 1e-12
+        distance = result["twists"][:, 0].sum()
+        assert distance == pytest.approx(core.twists[:, 0].sum(), rel=0.3)
+
+
+def test_a_body_through_itself_or_another_is_refused():
+    loop = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0.5, -0.5, 0.0005], [0.5, -1, 0]], float)
+    from itertools import pairwise
+
+    pieces = [np.linspace(p, q, 40, endpoint=False) for p, q in pairwise(loop)]
+    crossing = Filament.along(np.concatenate(pieces), 0.01)
+    for model in (SlenderBody(MU), RegularizedStokeslets(MU)):
+        with pytest.raises(InputError, match="overlaps"):
+            resistance(crossing, model)
+    from undulate.hydro.pump import cilia_carpet
+
+    with pytest.raises(InputError, match="overlap"):
+        cilia_carpet(cilia=2, spacing=0.15e-6, radius=0.1e-6, phases=4)

@@ -192,12 +192,38 @@ def require_dense_size(n: int, model: str) -> None:
 
 
 def filament_nodes(body, model: str) -> FilamentNodes:
-    """The force nodes of a filament body (refusing surfaces, which have no tangents)."""
+    """The force nodes of a filament body (refusing surfaces, which have no tangents,
+    and filaments that pass through themselves or each other)."""
     if isinstance(body, Filament):
-        return body.discretised()
-    if isinstance(body, FilamentNodes):
-        return body
-    raise InputError(f"the {model} model needs a filament (a centreline with radii)")
+        body = body.discretised()
+    if not isinstance(body, FilamentNodes):
+        raise InputError(f"the {model} model needs a filament (a centreline with radii)")
+    require_no_overlap(body)
+    return body
+
+
+def require_no_overlap(nodes: FilamentNodes) -> None:
+    """Refuse nodes closer than the sum of their radii unless they are neighbours along
+    the arclength (a body through itself, or bodies through each other)."""
+    from scipy.spatial import cKDTree
+
+    a = nodes.radius
+    pairs = cKDTree(nodes.nodes).query_pairs(2 * float(a.max()), output_type="ndarray")
+    if not len(pairs):
+        return
+    i, j = pairs[:, 0], pairs[:, 1]
+    apart = np.linalg.norm(nodes.nodes[i] - nodes.nodes[j], axis=1)
+    along = np.abs(nodes.arclength[i] - nodes.arclength[j])
+    if nodes.closed:
+        along = np.minimum(along, nodes.length - along)
+    reach = a[i] + a[j]
+    bad = np.flatnonzero((apart < reach) & (along > 2 * reach + nodes.weights.max()))
+    if bad.size:
+        k = bad[0]
+        raise InputError(
+            f"the body overlaps: nodes {i[k]} and {j[k]} are {apart[k]:.3g} m apart, closer "
+            f"than their radii ({reach[k]:.3g} m), yet {along[k]:.3g} m apart along it"
+        )
 
 
 #: Shortest segment, in radii, for slender-body theory on a filament whose local

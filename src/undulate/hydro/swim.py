@@ -34,25 +34,48 @@ from .solve import _check_model, rigid_motion_map
 CHUNK_STEPS = 64
 
 
-def step_nodes(a: np.ndarray, b: np.ndarray, radius: float, profile: str, height=0.0) -> tuple:
-    """Force nodes of the step from polyline ``a`` to ``b`` ``(points, 2)`` (m), in the
-    plane z = ``height``, and the nodes' displacements ``(N, 3)`` over the step."""
+def step_nodes(a: np.ndarray, b: np.ndarray, radius: float, profile, height=0.0) -> tuple:
+    """Force nodes of the step from polyline ``a`` to ``b`` ``(points, 3)`` (m), or
+    ``(points, 2)`` in the plane z = ``height``, and the nodes' displacements ``(N, 3)``
+    over the step."""
+    if a.shape[-1] == 2:
+        a, b = (np.column_stack([p, np.full(len(p), float(height))]) for p in (a, b))
     mid_a, mid_b = 0.5 * (a[1:] + a[:-1]), 0.5 * (b[1:] + b[:-1])
     chord = 0.5 * ((a[1:] - a[:-1]) + (b[1:] - b[:-1]))
     weights = 0.5 * (
         np.linalg.norm(a[1:] - a[:-1], axis=1) + np.linalg.norm(b[1:] - b[:-1], axis=1)
     )
-    zeros = np.zeros((len(weights), 1))
-    tangents = np.hstack([chord / np.linalg.norm(chord, axis=1, keepdims=True), zeros])
     s = np.cumsum(weights) - 0.5 * weights
     length = weights.sum()
     nodes = FilamentNodes(
-        np.hstack([0.5 * (mid_a + mid_b), zeros + height]),
-        tangents,
+        0.5 * (mid_a + mid_b),
+        chord / np.linalg.norm(chord, axis=1, keepdims=True),
         weights,
         profile_radius(s - 0.5 * length, length, radius, profile),
     )
-    return nodes, np.hstack([mid_b - mid_a, zeros])
+    return nodes, mid_b - mid_a
+
+
+def swim_filament3d(points, model: Hydrodynamics, radius: float, profile="spheroidal") -> dict:
+    """A filament changing shape in 3D: body-frame centrelines ``points`` ``(frames,
+    vertices, 3)`` (m) give per step the rigid ``twists`` ``(steps, 6)`` (displacement of
+    the body-frame origin and rotation vector, m and rad per step: compose them with
+    :func:`undulate.solver.core3d.integrate_poses3d` at dt = 1) from the (3N + 6)
+    free-swimmer system, with its residuals; nodes as in :func:`step_nodes`."""
+    from .solve import swim_step
+
+    pts = np.asarray(points, dtype=float)
+    if pts.ndim != 3 or pts.shape[-1] != 3 or len(pts) < 2 or not np.all(np.isfinite(pts)):
+        raise InputError(f"points must be finite (frames >= 2, vertices, 3), got {pts.shape}")
+    steps = len(pts) - 1
+    twists = np.empty((steps, 6))
+    residuals = np.empty((steps, 2))
+    for k in range(steps):
+        nodes, shift = step_nodes(pts[k], pts[k + 1], radius, profile)
+        result = swim_step(nodes, shift, model, centre=np.zeros(3))
+        twists[k] = np.concatenate([result["velocity"], result["angular_velocity"]])
+        residuals[k] = result["residual_force"], result["residual_torque"]
+    return {"twists": twists, "residual_force": residuals[:, 0], "residual_torque": residuals[:, 1]}
 
 
 #: The rigid motions of a free planar body: U_x, U_y, Omega_z (of U_x..U_z, Omega_x..z).
