@@ -79,10 +79,10 @@ from ._common import (
 )
 @click.option(
     "--kernel-time",
-    type=POSITIVE,
+    type=NON_NEGATIVE,
     default=0.5,
     show_default=True,
-    help="Time constant of the kernel's filters, s.",
+    help="Time constant of the kernel's filters, s (0 with --response absolute: no delay).",
 )
 @click.option(
     "--response",

@@ -136,18 +136,18 @@ class RunTumble:
     def theory(self, gradient: float = 0.0) -> dict:
         """Closed forms for this model: effective diffusivity and (with tumbles made
         instantaneous, as the formula assumes) drift velocity up ``gradient`` (none for
-        the non-adapting response, which has no steady drift: see
-        :func:`undulate.motility.theory.stationary_density_absolute`)."""
+        the non-adapting response, which has no steady drift and no closed-form
+        transient: None; see :func:`undulate.motility.theory.stationary_density_absolute`)."""
         alpha = self.turn.mean_cos
-        if self.response == "absolute":
-            gradient = 0.0
         return {
             "effective_diffusivity": float(
                 theory.effective_diffusivity(
                     self.speed, self.run_time, self.tumble_time, alpha, self.rotational_diffusion
                 )
             ),
-            "drift_velocity": float(
+            "drift_velocity": None
+            if self.response == "absolute"
+            else float(
                 theory.drift_velocity(
                     gradient,
                     self.speed,
@@ -359,6 +359,12 @@ def simulate_population(
     )
 
 
+def _rate_follows_the_field(ds, model: RunTumble) -> bool:
+    """True when the non-adapting response makes the tumble rate vary in space: the
+    closed-form diffusivity (for lambda_0) then does not apply."""
+    return model.response == "absolute" and model.gain != 0 and ds.attrs["field"] != "none"
+
+
 def population_summary(
     ds, model: RunTumble, gradient: float = 0.0, fit_lags=(20.0, 60.0), discard: float = 30.0
 ) -> dict:
@@ -385,7 +391,9 @@ def population_summary(
     expected = model.theory(gradient)
     return {
         "effective_diffusivity": float(slope / 6),
-        "effective_diffusivity_theory": expected["effective_diffusivity"],
+        "effective_diffusivity_theory": None
+        if _rate_follows_the_field(ds, model)
+        else expected["effective_diffusivity"],
         "drift_velocity": float(shift.mean() / span) if span > 0 else None,
         "drift_velocity_stderr": float(shift.std(ddof=1) / np.sqrt(len(shift)) / span)
         if span > 0 and len(shift) > 1
