@@ -51,3 +51,75 @@ def test_gait_of_a_real_recording(data_dir):
     assert g["frequency"] is None and g["wavelength"] is None
     assert g["amplitude"] > 1 and "no gait" in g["warnings"][0]
     assert g["body_length"] == pytest.approx(1e-3, rel=0.3)
+
+
+def test_recording_gait_on_valid_segments_and_eigenworms_of_a_travelling_wave():
+    """A lab-frame travelling wave with a gap: the gait is measured on both segments
+    (never across the gap) at the designed frequency and wavelength, and two eigenworms
+    (the sine and cosine of one wave) carry all of its postural variance."""
+    import numpy as np
+
+    from undulate.gaits import travelling_wave
+    from undulate.io.recording import Recording
+    from undulate.kinematics import eigenworms, recording_gait
+    from undulate.media import ResistiveMedium
+    from undulate.solver import simulate
+
+    gait = travelling_wave(0.8, 1.0, 1e-3, 1.5, 65)
+    t = gait.times(6, 40)
+    ds = simulate(gait.shapes(t), ResistiveMedium(1.0, 2.0), time=t)
+    xy = ds["lab_points"].values.copy()
+    xy[120:125] = np.nan
+    rec = Recording(t, xy, "wave")
+    g = recording_gait(rec)
+    assert g["segments_used"] == 2 and g["segments_without_gait"] == 0
+    assert g["frequency"] == pytest.approx(1.5, rel=0.01)
+    assert g["wavelength"] == pytest.approx(1.0, rel=0.03)
+    assert g["wave_direction"] == "head-to-tail"
+    modes = eigenworms(xy[np.isfinite(xy).all(axis=(1, 2))], modes=4)
+    assert modes["variance_explained"][1] > 0.999
+    again = eigenworms(xy[:100], modes=4, basis=modes["basis"])
+    assert again["basis_source"] == "given"
+    with pytest.raises(InputError, match="basis"):
+        eigenworms(xy[:100], modes=4, basis=np.ones((3, 49)))
+
+
+def test_four_eigenworms_carry_most_of_real_postures(data_dir):
+    """Stephens et al. (2008): four eigenworms capture about 95% of the postural
+    variance of N2 worms; on the three real recordings they capture at least 95%."""
+    from undulate.io import read_recording
+    from undulate.kinematics import recording_gait
+
+    for name in (
+        "wormpose_sample/features.h5",
+        "tierpsy_wcon/ocr-3_offfood_example.wcon",
+        "tierpsy_wcon/asic-1_onfood_example.wcon",
+    ):
+        g = recording_gait(read_recording(data_dir / name))
+        explained = g["eigenworms"]["variance_explained"]
+        assert explained[3] >= 0.95, name
+        assert explained[0] < explained[1] < explained[2] < explained[3] <= 1.0 + 1e-12
+    cropped = recording_gait(read_recording(data_dir / "wormpose_sample/features.h5"))
+    assert cropped["speed"] is None and cropped["body_length"] is None
+    assert cropped["frequency"] is not None and cropped["segments_used"] >= 1
+
+
+def test_gait_command(tmp_path, data_dir):
+    import json
+
+    import numpy as np
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    path = str(data_dir / "wormpose_sample/features.h5")
+    out = CliRunner().invoke(main, ["gait", path, "--json"])
+    assert out.exit_code == 0, out.output
+    result = json.loads(
+        out.output.splitlines()[-1] if False else out.output[out.output.index("{") :]
+    )
+    assert result["eigenworms"]["modes"] == 4 and result["units"]["frequency"] == "Hz"
+    bad = tmp_path / "basis.npy"
+    np.save(bad, np.ones((2, 49)))
+    refused = CliRunner().invoke(main, ["gait", path, "--basis", str(bad)])
+    assert refused.exit_code == 2 and "basis" in refused.output

@@ -137,3 +137,122 @@ def _no_gait(amplitude, frequency, frequency_fft, coherence, duration) -> str | 
             f"no coherent travelling wave (phase coherence {coherence:.2f} < {MIN_WAVE_COHERENCE})"
         )
     return None
+
+
+def tangent_angle_profiles(points, samples: int = 49) -> np.ndarray:
+    """Tangent angle (rad) at ``samples`` equally spaced arclength points of each
+    centreline ``(frames, points, 2)``, unwrapped along the body and with each frame's
+    mean angle removed (Stephens et al. 2008: a posture without its orientation)."""
+    p = geometry.resample_by_arclength(geometry.as_curves(points, "centre lines"), samples + 1)
+    theta = np.unwrap(geometry.tangent_angles(p), axis=-1)
+    return theta - theta.mean(axis=-1, keepdims=True)
+
+
+def eigenworms(points, modes: int = 4, samples: int = 49, basis=None) -> dict:
+    """Eigenworms (Stephens, Johnson-Kerner, Bialek & Ryu 2008, PLoS Comput. Biol. 4,
+    e1000028): the principal components of the tangent-angle profiles (mean angle
+    removed) of the frames ``points`` ``(frames, points, 2)``, and each frame's
+    projections on the first ``modes``. With ``basis`` ``(modes, samples)`` (e.g. a
+    published or lab basis) the frames are projected on it instead of a basis fitted to
+    them. Returns ``basis``, ``eigenvalues`` (rad^2), ``variance_explained`` (cumulative
+    share of the postural variance captured by 1..modes), ``projections`` ``(frames,
+    modes)`` (rad) and ``basis_source``."""
+    theta = tangent_angle_profiles(points, samples)
+    if len(theta) < modes + 1:
+        raise InputError(f"need more than {modes} valid frames for {modes} eigenworms")
+    centred = theta - theta.mean(axis=0)
+    total = float(np.sum(centred**2) / (len(theta) - 1))
+    if basis is None:
+        values, vectors = np.linalg.eigh(np.cov(theta, rowvar=False))
+        order = np.argsort(values)[::-1][:modes]
+        basis, eigenvalues = vectors[:, order].T, values[order]
+        source = "fitted to these frames"
+    else:
+        basis = np.asarray(basis, dtype=float)
+        if basis.shape != (modes, samples) or not np.all(np.isfinite(basis)):
+            raise InputError(
+                f"an eigenworm basis must be finite ({modes}, {samples}), got {basis.shape}"
+            )
+        basis = basis / np.linalg.norm(basis, axis=1, keepdims=True)
+        eigenvalues = np.var(centred @ basis.T, axis=0, ddof=1)
+        source = "given"
+    projections = centred @ basis.T
+    explained = np.cumsum(eigenvalues) / total if total > 0 else np.full(modes, np.nan)
+    return {
+        "basis": basis,
+        "eigenvalues": eigenvalues,
+        "variance_explained": explained,
+        "projections": projections,
+        "basis_source": source,
+    }
+
+
+#: Shortest valid segment of a recording whose gait is measured (frames).
+MIN_SEGMENT_FRAMES = 16
+
+
+def recording_gait(recording, transient: float = 0.0, modes: int = 4, basis=None) -> dict:
+    """Gait measures of a recording on its valid segments (gaps split it, never bridged):
+    :func:`gait` on each segment of at least :data:`MIN_SEGMENT_FRAMES` frames, combined
+    weighted by duration (frequency, wavelength, amplitude, speed, speed over wave
+    speed; the wave direction of the longest), plus the eigenworms of all valid frames.
+    Segments without a gait are counted, not averaged in; speed is null for
+    camera-cropped recordings (no lab-frame path)."""
+    measured, skipped, warnings = [], [], []
+    for piece in recording.segments(MIN_SEGMENT_FRAMES):
+        t = recording.t[piece]
+        if t[-1] - t[0] <= transient:
+            skipped.append("shorter than the transient")
+            continue
+        g = gait(recording.xy[piece], t, transient)
+        if g["frequency"] is None:
+            skipped.append(g["warnings"][0])
+        else:
+            measured.append(g)
+    weights = np.array([g["duration_analysed"] for g in measured])
+
+    def mean(key):
+        values = [g[key] for g in measured]
+        if not measured or any(v is None for v in values):
+            return None
+        return float(np.average(values, weights=weights))
+
+    lab = recording.metadata.get("lab_frame") is not False
+    pixels = recording.metadata.get("length_unit") == "px"
+    if not lab:
+        warnings.append("camera-cropped skeletons: no lab-frame path, speed not measured")
+    if pixels:
+        warnings.append("lengths in pixels: body_length is given in pixels (body_length_px)")
+    if not measured:
+        warnings.append(
+            "no gait in any valid segment"
+            + (f" ({skipped[0]})" if skipped else f" (none of {MIN_SEGMENT_FRAMES}+ frames)")
+        )
+    longest = max(measured, key=lambda g: g["duration_analysed"]) if measured else None
+    valid = recording.valid
+    length = float(np.median(geometry.body_length(recording.xy[valid])))
+    shapes = eigenworms(recording.xy[valid], modes, basis=basis) if valid.sum() > modes else None
+    return {
+        "frequency": mean("frequency"),
+        "wavelength": mean("wavelength"),
+        "amplitude": mean("amplitude"),
+        "speed": mean("speed") if lab else None,
+        "speed_over_wave_speed": mean("speed_over_wave_speed") if lab else None,
+        "wave_direction": longest["wave_direction"] if longest else None,
+        "body_length": None if pixels else length,
+        "body_length_px": length if pixels else None,
+        "segments_used": len(measured),
+        "segments_without_gait": len(skipped),
+        "duration_analysed": float(weights.sum()),
+        "eigenworms": None
+        if shapes is None
+        else {
+            "variance_explained": shapes["variance_explained"].tolist(),
+            "eigenvalues": shapes["eigenvalues"].tolist(),
+            "projection_rms": np.sqrt(np.mean(shapes["projections"] ** 2, axis=0)).tolist(),
+            "basis_source": shapes["basis_source"],
+            "modes": modes,
+        },
+        "warnings": warnings,
+        "_eigenworm_result": shapes,
+    }

@@ -456,3 +456,22 @@ SHEET_UNITS = {
     "residual": "1",
     "amplitude_wavenumber": "1",
 }
+
+
+#: ``undulate gait``.
+GAIT_UNITS = {
+    "frequency": "Hz",
+    "wavelength": "1",  # body lengths
+    "amplitude": "1",  # kappa L
+    "speed": "m s-1",
+    "speed_over_wave_speed": "1",
+    "body_length": "m",
+    "body_length_px": "1",
+    "segments_used": "1",
+    "segments_without_gait": "1",
+    "duration_analysed": "s",
+    "eigenworms.variance_explained": "1",
+    "eigenworms.eigenvalues": "rad2",
+    "eigenworms.projection_rms": "rad",
+    "eigenworms.modes": "1",
+}

@@ -53,6 +53,7 @@ def main(ctx, debug):
       undulate simulate sinusoid --K 2 --out run.nc      # Gray–Hancock body, NetCDF out
       undulate simulate --skeletons worm.wcon --K 10 --json   # predict a recorded path
       undulate estimate-k worm.wcon --json --plot fit.png   # K of the medium
+      undulate gait worm.wcon --json                    # frequency, wavelength, eigenworms
       undulate worm --medium 0.01 --json                # neuromechanical worm, blend
       undulate swimmer three-link --stroke circle --amplitude 0.5 --json
       undulate bacterium --json                         # E. coli, rotating helix, 3D
@@ -81,6 +82,7 @@ from . import (  # noqa: E402
     drag,
     estimate,
     flow,
+    gait,
     pump,
     reproduce,
     run_tumble,
@@ -95,6 +97,7 @@ from . import (  # noqa: E402
 
 for _module in (
     simulate,
+    gait,
     worm,
     estimate,
     swimmer,
