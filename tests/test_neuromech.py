@@ -196,3 +196,46 @@ def test_a_collapsed_worm_reports_no_gait():
     assert g["frequency"] is None and g["wavelength"] is None and g["wave_direction"] is None
     assert "collapsed" in g["warnings"][0]
     assert g["amplitude"] < 0.1
+
+
+def test_cpg_circuits_oscillate_where_they_should():
+    """Half-centre and lamprey segment alternate in antiphase; the nematode circuit
+    alternates only with adaptation (none: one side wins); the lamprey chain keeps 1% of
+    a cycle per segment at any frequency and reverses with the coupling's sign."""
+    from undulate.neuromech.circuits import alternation, nematode_traces, run
+
+    for circuit, drive in (("half-centre", 1.0), ("nematode", 1.0), ("lamprey-segment", 0.5)):
+        r = run(circuit, drive)
+        assert r["oscillates"] and r["left_right_correlation"] < -0.8, circuit
+        assert 0.3 < r["duty_cycle"] < 0.8
+    t, y = nematode_traces(beta=0.0)
+    still = alternation(t, y[:, 0], y[:, 1], 10.0)
+    assert not still["oscillates"] and "one side stays active" in still["reason"]
+    slow, fast = run("lamprey-chain", 0.5, 100), run("lamprey-chain", 3.0, 100)
+    for chain in (slow, fast):
+        assert chain["phase_lag_per_segment"] == pytest.approx(0.01, rel=1e-3)
+    assert fast["frequency"] == pytest.approx(3.0, rel=1e-3)
+    centre = [run("half-centre", s)["frequency"] for s in (0.5, 2.0)]
+    assert centre[0] == pytest.approx(centre[1], rel=1e-3)  # period set by the time constants
+
+
+def test_oscillator_command_and_cpg_figure(tmp_path):
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+    from undulate.figures import load
+
+    out = CliRunner().invoke(main, ["oscillator", "lamprey-segment", "--drive", "0.7", "--json"])
+    result = json.loads(out.output)
+    assert result["frequency"] == pytest.approx(4.3, abs=0.1)  # the spec's checked value
+    chain = json.loads(CliRunner().invoke(main, ["oscillator", "lamprey-chain", "--json"]).output)
+    assert chain["phase_lag_per_segment"] == pytest.approx(0.01, rel=1e-3)
+    bad = CliRunner().invoke(main, ["oscillator", "lamprey-chain", "--segments", "1"])
+    assert bad.exit_code == 2
+    summary = load("cpg").make(tmp_path, grid=4)
+    assert not summary["nematode_oscillates_without_adaptation"]
+    assert (
+        summary["nematode_oscillates_somewhere"] and summary["lamprey_frequency_rises_with_drive"]
+    )

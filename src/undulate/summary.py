@@ -475,3 +475,14 @@ GAIT_UNITS = {
     "eigenworms.projection_rms": "rad",
     "eigenworms.modes": "1",
 }
+
+
+#: ``undulate oscillator`` (frequency in Hz, or per time constant for the abstract circuits).
+OSCILLATOR_UNITS = {
+    "frequency": "Hz",
+    "left_right_correlation": "1",
+    "duty_cycle": "1",
+    "phase_lag_per_segment": "1",  # cycles
+    "phase_lag_sd": "1",
+    "waves_per_body": "1",
+}

@@ -55,6 +55,7 @@ def main(ctx, debug):
       undulate estimate-k worm.wcon --json --plot fit.png   # K of the medium
       undulate gait worm.wcon --json                    # frequency, wavelength, eigenworms
       undulate worm --medium 0.01 --json                # neuromechanical worm, blend
+      undulate oscillator lamprey-segment --json        # CPG circuits, measured
       undulate swimmer three-link --stroke circle --amplitude 0.5 --json
       undulate bacterium --json                         # E. coli, rotating helix, 3D
       undulate sperm --json                             # sea-urchin sperm, beating tail
@@ -83,6 +84,7 @@ from . import (  # noqa: E402
     estimate,
     flow,
     gait,
+    oscillator,
     pump,
     reproduce,
     run_tumble,
@@ -99,6 +101,7 @@ for _module in (
     simulate,
     gait,
     worm,
+    oscillator,
     estimate,
     swimmer,
     bacterium,

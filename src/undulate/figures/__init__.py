@@ -17,6 +17,7 @@ COST = {
     "gait": 44.0,
     "tumble-detector": 17.0,
     "niebur-erdos": 12.0,
+    "cpg": 17.0,
     "cilia": 8.7,
     "run-and-tumble": 8.4,
     "flow-fields": 3.9,

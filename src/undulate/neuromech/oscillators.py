@@ -158,6 +158,20 @@ def _ekeberg_euler(theta_c, gain, tau_d, mu, tau_a, exc, inh, brainstem, dt, ste
     return record
 
 
+def _ekeberg_traces(drive: float, duration: float, dt: float = 1e-4):
+    """Times and the left and right MN outputs of one Ekeberg segment (see
+    :func:`ekeberg_segment`)."""
+    if not drive > 0 or not duration > 1 or not dt > 0:
+        raise ParameterError("need drive > 0, duration > 1 s and dt > 0")
+    params = np.array([EKEBERG_CLASSES[c] for c in _CELLS] * 2)
+    theta_c, gain, tau_d, mu, tau_a = params.T
+    W, bs = _ekeberg_weights()
+    exc, inh = np.clip(W, 0, None), np.clip(-W, 0, None)
+    steps = round(duration / dt)
+    record = _ekeberg_euler(theta_c, gain, tau_d, mu, tau_a, exc, inh, drive * bs, dt, steps)
+    return np.arange(steps) * dt, record[:, 0], record[:, 1]
+
+
 def ekeberg_segment(drive: float = 0.5, duration: float = 3.0, dt: float = 1e-4) -> dict:
     """One segment of Ekeberg's lamprey network (two sides x EIN, CIN, LIN, MN), forward
     Euler at ``dt`` as in the spec's check: each cell has excitatory and inhibitory input
@@ -171,23 +185,15 @@ def ekeberg_segment(drive: float = 0.5, duration: float = 3.0, dt: float = 1e-4)
     recalled, not verified against the paper** (spec 4.1); the spec's [NUM] frequencies
     for drive 0.2-1.0 are 1.6, 2.7, 3.6, 4.3 and 5.5 Hz.
     """
-    if not drive > 0 or not duration > 1 or not dt > 0:
-        raise ParameterError("need drive > 0, duration > 1 s and dt > 0")
-    params = np.array([EKEBERG_CLASSES[c] for c in _CELLS] * 2)
-    theta_c, gain, tau_d, mu, tau_a = params.T
-    W, bs = _ekeberg_weights()
-    exc, inh = np.clip(W, 0, None), np.clip(-W, 0, None)
-    steps = round(duration / dt)
-    record = _ekeberg_euler(theta_c, gain, tau_d, mu, tau_a, exc, inh, drive * bs, dt, steps)
-    t = np.arange(steps) * dt
+    t, left_all, right_all = _ekeberg_traces(drive, duration, dt)
     keep = t >= 1.0
-    left, right = record[keep, 0], record[keep, 1]
+    left, right = left_all[keep], right_all[keep]
     out = left - right
     up = np.flatnonzero((out[:-1] < 0) & (out[1:] >= 0))
     frequency = float(1.0 / np.mean(np.diff(t[keep][up]))) if len(up) > 2 else 0.0
     corr = float(np.corrcoef(left, right)[0, 1]) if min(left.std(), right.std()) > 0 else None
     return {
         "frequency": frequency,
-        "peak_mn": float(record[keep].max()),
+        "peak_mn": float(max(left.max(), right.max())),
         "left_right_correlation": corr,
     }
