@@ -68,6 +68,9 @@ def _run(names, out_dir, list_only, as_json, jobs=None):
         raise Fail(f"--out {out_dir}: exists and is not a folder")
     out.mkdir(parents=True, exist_ok=True)
     import os
+    import time
+
+    started = time.perf_counter()
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     from tqdm import tqdm
@@ -108,5 +111,13 @@ def _run(names, out_dir, list_only, as_json, jobs=None):
                 finished(futures[future], future.result())
     bar.close()
     made = {name: made[name] for name in chosen}
+    from ..report import write_report
+
+    written = write_report(
+        made, out_dir, "undulate reproduce " + " ".join(sys.argv[2:]), time.perf_counter() - started
+    )
     if as_json:
-        click.echo(dumps(plain(made)))
+        click.echo(dumps(plain(made | {"_report": written})))
+    else:
+        passed, total = written["claims_passed"], written["claims_total"]
+        click.echo(f"report: {written['index']} ({passed}/{total} claims pass)")

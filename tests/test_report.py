@@ -1,0 +1,92 @@
+"""The reproduction report: report.json's schema, and index.html rendered in a real
+headless browser (Chromium from the system's packages; .ci/run installs it where
+missing) with every figure loaded and every claim carrying a number and a mark."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+
+import pytest
+
+from undulate.report import claim
+
+FIGURES = ("effect-of-k", "peristalsis")
+
+
+@pytest.fixture(scope="module")
+def report_dir(tmp_path_factory):
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    out = tmp_path_factory.mktemp("reproduce")
+    result = CliRunner().invoke(main, ["reproduce", *FIGURES, "--out", str(out), "--jobs", "1"])
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def test_report_json_lists_figures_claims_and_the_run(report_dir):
+    report = json.loads((report_dir / "report.json").read_text())
+    assert {"figures", "command", "version", "seconds", "date", "machine"} <= set(report)
+    assert [f["name"] for f in report["figures"]] == list(FIGURES)
+    for figure in report["figures"]:
+        assert figure["files"] and figure["claims"] and figure["caption"]
+        for c in figure["claims"]:
+            assert set(c) >= {
+                "claim",
+                "section",
+                "measured",
+                "reference",
+                "source",
+                "tolerance",
+                "pass",
+            }
+            assert isinstance(c["measured"], float) and isinstance(c["pass"], bool)
+    assert report["claims_passed"] == report["claims_total"]
+
+
+def test_a_claim_fails_outside_its_tolerance_and_without_a_measurement():
+    assert claim("x", "s", 1.04, 1.0, "ref", 0.05)["pass"]
+    assert not claim("x", "s", 1.06, 1.0, "ref", 0.05)["pass"]
+    assert not claim("x", "s", None, 1.0, "ref", 0.05)["pass"]
+    assert claim("x", "s", 0.2, 0.3, "ref", kind="below")["pass"]
+    assert not claim("x", "s", float("nan"), 0.3, "ref", kind="below")["pass"]
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def test_index_html_renders_in_a_headless_browser(report_dir, tmp_path):
+    browser = _chromium()
+    if browser is None:
+        pytest.skip("no Chromium on this machine (apt-get install chromium; .ci/run does)")
+    page = (report_dir / "index.html").as_uri()
+    flags = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--virtual-time-budget=10000"]
+    dom = subprocess.run(
+        [*flags, "--dump-dom", page], capture_output=True, text=True, timeout=120, check=True
+    ).stdout
+    assert 'data-ready="yes"' in dom
+    images = re.findall(r"<img[^>]*class=\"figure\"[^>]*>", dom)
+    assert len(images) == len(FIGURES)
+    assert all('data-loaded="yes"' in img for img in images), images
+    rows = re.findall(r"<tr class=\"claim\">(.*?)</tr>", dom, flags=re.S)
+    assert rows
+    for row in rows:
+        assert re.search(r"class=\"measured\">[-+0-9.e]+<", row), row
+        assert re.search(r"class=\"(pass|fail)\">(pass|fail)<", row), row
+    shot = tmp_path / "report.png"
+    subprocess.run(
+        [*flags, f"--screenshot={shot}", "--window-size=1200,2400", page],
+        capture_output=True,
+        timeout=120,
+        check=True,
+    )
+    assert shot.stat().st_size > 10_000
+    print(f"screenshot of the report: {shot}")
