@@ -225,16 +225,26 @@ def _scallops(s):
 
 
 def _sphere_swimmers(s):
+    e = s["relative_error_at_smallest_radius"]
     return [
+        claim(
+            "push-me-pull-you without interaction: exact displacement",
+            "Sphere swimmers",
+            e["pushmepullyou:none"],
+            1e-9,
+            "Avron, Kenneth & Oaknin (2005) closed form",
+            0.0,
+            "below",
+        ),
         claim(
             "three-sphere swimmer approaches Golestanian's V0",
             "Sphere swimmers",
-            s["relative_error_at_smallest_radius"],
+            max(e["three-sphere:oseen"], e["three-sphere:rpy"]),
             0.05,
             "Najafi & Golestanian (2004)",
             0.0,
             "below",
-        )
+        ),
     ]
 
 

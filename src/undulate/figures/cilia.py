@@ -4,7 +4,7 @@
 straight effective stroke towards +x and the recovery stroke, a bend travelling from base
 to tip close to the wall; colour is the phase. (B) Mean flow rate pumped along the wall
 against the beat's asymmetry (the tip's lag in the recovery stroke): zero for the
-reciprocal beat (scallop theorem; what remains, about 1.5% of the largest rate at 40
+reciprocal beat (scallop theorem; what remains, about 2.5% of the largest rate at 30
 steps per beat, is the time-step error and falls as 1/steps^2), growing with the
 asymmetry. (C) Flow rate per unit
 width of a row of 5 cilia against their spacing, beside a lone cilium's rate over the
@@ -23,7 +23,7 @@ from ._common import colormap, save_figure, save_table, subplots
 TITLE = "Cilia above a wall: the asymmetric beat and the flow it pumps"
 
 
-def make(out_dir, phases: int = 40) -> dict:
+def make(out_dir, phases: int = 30) -> dict:
     fig, (ax_beat, ax_asym, ax_row) = subplots(1, 3, figsize=(15, 4.3))
     fig.set_layout_engine("constrained")
     length = 10e-6
@@ -43,7 +43,7 @@ def make(out_dir, phases: int = 40) -> dict:
 
     fig.colorbar(ScalarMappable(Normalize(0, 1), cmap), ax=ax_beat, label="phase (periods)")
     rows = []
-    asymmetries = np.array([0.0, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9])
+    asymmetries = np.array([0.0, 0.3, 0.6, 0.9])
     rates = []
     for x in asymmetries:
         r = cilia_carpet(asymmetry=x, phases=phases)
@@ -55,7 +55,7 @@ def make(out_dir, phases: int = 40) -> dict:
     ax_asym.set_xlabel("beat asymmetry (tip lag in the recovery stroke)")
     ax_asym.set_ylabel("mean flow rate along the wall (µm³/s)")
     ax_asym.set_title("(B) the reciprocal beat (asymmetry 0) pumps nothing", fontsize=10)
-    spacings = np.array([2.0, 4.0, 8.0, 16.0]) * 1e-6
+    spacings = np.array([2.0, 5.0, 12.0]) * 1e-6
     single = cilia_carpet(asymmetry=0.6, phases=phases)["flow_rate"]
     per_width = []
     for spacing in spacings:
