@@ -30,6 +30,7 @@ from .. import geometry
 from ..errors import ParameterError
 from ..media import ResistiveMedium
 from ..solver import integrate_poses, solve_shapes
+from ..solver.core import checked_shapes
 from .preprocess import Prepared, prepare
 
 
@@ -49,7 +50,8 @@ class _Problem:
 
     def predicted(self, K: float) -> tuple[np.ndarray, np.ndarray]:
         """Predicted window displacements ``(windows, 3)`` and the poses of all fine frames."""
-        twists = solve_shapes(self.shapes, ResistiveMedium.from_K(K)).twists
+        # shapes checked once in _build: the solver's checks cost as much as the solve
+        twists = solve_shapes(self.shapes, ResistiveMedium.from_K(K), validate=False).twists
         poses = integrate_poses(twists)
         return geometry.relative_poses(poses[self.window_start], poses[self.window_end]), poses
 
@@ -117,7 +119,7 @@ def _build(prep: Prepared, window: float, substeps: int, refine: int) -> _Proble
         shapes.append(fine)
         offset += len(fine)
     return _Problem(
-        shapes=np.concatenate(shapes),
+        shapes=checked_shapes(np.concatenate(shapes)),
         window_start=np.concatenate(starts),
         window_end=np.concatenate(ends),
         observed=np.concatenate(observed),

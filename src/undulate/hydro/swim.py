@@ -23,9 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import geometry
 from ..errors import InputError, ParameterError, require_positive
-from ..solver.core import StepSolution, check_polylines
+from ..solver.core import StepSolution, checked_shapes
 from .bodies import PROFILES, FilamentNodes, profile_radius
 from .models import Hydrodynamics
 from .solve import _check_model, rigid_motion_map
@@ -144,10 +143,7 @@ def swim_shapes(
             f"a wall distance needs a model with a wall (regularized Stokeslets with "
             f"wall=True), not {model.name}"
         )
-    pts = np.ascontiguousarray(geometry.as_curves(shapes, "shapes"))
-    if pts.shape[-1] != 2 or pts.shape[0] < 2:
-        raise InputError("need planar shapes (frames >= 2, points, 2)")
-    check_polylines(pts)
+    pts = checked_shapes(shapes)
     steps, n = pts.shape[0] - 1, pts.shape[1] - 1
     twists = np.empty((steps, 3))
     residuals = np.empty((steps, 2))

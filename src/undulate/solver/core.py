@@ -75,6 +75,7 @@ def solve_shapes(
     with_forces: bool = False,
     tolerance: float = 1e-10,
     max_iterations: int = MAX_RELAXATION_ITERATIONS,
+    validate: bool = True,
 ) -> StepSolution:
     """Force- and torque-free rigid displacements of a filament over each step.
 
@@ -85,15 +86,13 @@ def solve_shapes(
             nudging of the literature, to ``tolerance``).
         drag_scale: optional per-segment factor on both coefficients (e.g. a taper).
         with_forces: also return the element forces.
+        validate: False only for shapes already checked by :func:`checked_shapes` (a
+            caller solving one sequence many times, as the K estimator does); the checks
+            cost as much as the solve.
     """
-    pts = np.ascontiguousarray(geometry.as_curves(shapes, "shapes"))
-    if pts.shape[-1] != 2:
-        raise InputError("the planar solver needs shapes with 2 coordinates")
-    if pts.shape[0] < 2:
-        raise InputError("need at least two frames (one step) to find a motion")
+    pts = checked_shapes(shapes) if validate else shapes
     if method not in METHODS:
         raise ParameterError(f"method must be one of {METHODS}, got {method!r}")
-    check_polylines(pts)
     c_par, c_perp = segment_drag(medium, pts.shape[1] - 1, drag_scale)
     # the motion does not depend on the scale of the drag: solve with coefficients of
     # order one (no overflow for K or c up to the float range) and rescale forces after
@@ -117,6 +116,18 @@ def solve_shapes(
     forces = np.zeros((pts.shape[0] - 1 if with_forces else 0, pts.shape[1] - 1, 2))
     out = kernels.filament_steps(pts, c_par, c_perp, forces)
     return _rescaled(_unpack(out, forces if with_forces else None), unit)
+
+
+def checked_shapes(shapes) -> np.ndarray:
+    """``shapes`` as a contiguous float array ``(frames >= 2, points >= 2, 2)`` of
+    finite polylines without zero-length segments, or one clear error."""
+    pts = np.ascontiguousarray(geometry.as_curves(shapes, "shapes"))
+    if pts.shape[-1] != 2:
+        raise InputError("the planar solver needs shapes with 2 coordinates")
+    if pts.shape[0] < 2:
+        raise InputError("need at least two frames (one step) to find a motion")
+    check_polylines(pts)
+    return pts
 
 
 def _rescaled(solution: StepSolution, unit: float) -> StepSolution:
