@@ -21,7 +21,7 @@ def states():
     sampled every millisecond: (mechanics, z, activations) per medium."""
     out = {}
     for medium in ("water", "agar"):
-        ds = simulate_worm(medium, 1.0, sample_rate=1000)
+        ds = simulate_worm(medium, 1.0, dt=1e-3, sample_rate=1000)
         z = np.stack([ds.x.values, ds.y.values, ds.phi.values], -1).reshape(len(ds.time), -1)
         act = (ds.activation_dorsal.values, ds.activation_ventral.values)
         out[medium] = (_mechanics(BODY, *worm_medium(medium)[:2], True), z, act)
@@ -158,7 +158,7 @@ def test_divergence_at_long_steps_is_caught_and_retried():
 
 
 def test_runs_report_their_solver_counters():
-    ds = simulate_worm("agar", 0.2)
+    ds = simulate_worm("agar", 0.2, dt=1e-3)
     a = ds.attrs
     for name in kernels.COUNTER_NAMES:
         assert isinstance(a[name], int) and a[name] >= 0, name
@@ -177,3 +177,17 @@ def test_module_docstring_describes_the_jacobian_it_builds():
     doc = kernels.__doc__.lower()
     assert "finite-difference" not in doc and "complex-step" in doc
     assert "pivoting" in doc
+
+
+def test_the_automatic_step_keeps_the_agar_gait_and_water_at_1_ms():
+    """dt = None: 1 ms in water, 8 ms on agar, where frequency and wavelength stay
+    within 1% of the 1 ms run (measured 0.2% and 0.3%)."""
+    from undulate.neuromech.simulate import worm_gait
+
+    assert simulate_worm("water", 0.05).attrs["dt"] == pytest.approx(1e-3)
+    fine = worm_gait(simulate_worm("agar", 12.0, dt=1e-3), transient=5.0)
+    auto_run = simulate_worm("agar", 12.0)
+    assert auto_run.attrs["dt"] == pytest.approx(8e-3)
+    auto = worm_gait(auto_run, transient=5.0)
+    assert auto["frequency"] == pytest.approx(fine["frequency"], rel=0.01)
+    assert auto["wavelength"] == pytest.approx(fine["wavelength"], rel=0.01)

@@ -45,9 +45,8 @@ from ._common import COUNT, POSITIVE, Fail, Number, check_outputs, emit, given, 
 @click.option(
     "--dt",
     type=POSITIVE,
-    default=1e-3,
-    show_default=True,
-    help="Neural (splitting) step, s (at most 0.01).",
+    help="Neural (splitting) step, s (at most 0.01); default automatic: 1 ms in water "
+    "rising to 8 ms on agar, where the gait has converged.",
 )
 @click.option(
     "--substeps", type=COUNT, default=1, show_default=True, help="Mechanics steps per dt."

@@ -7,7 +7,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from . import kernels
-from .body import WormBody, worm_medium
+from .body import AGAR_TOTAL, WormBody, worm_medium
 from .circuit import BCircuit
 
 
@@ -126,6 +126,22 @@ WORK_PER_CALL = 2000
 MAX_MECHANICS_STEPS = 10**8
 #: Largest neural (splitting) step, s: the circuit's time constants are 0.1 s and up.
 MAX_DT = 0.01
+
+#: The automatic splitting step: ``dt = DT_AGAR (r / r_agar)^DT_EXPONENT`` clipped to
+#: [DT_WATER, DT_AGAR], r = c_perp / c_perp(water). Measured (10-16 s runs, gait after
+#: the transient): the largest step at which the Newton solver needs no retries and the
+#: frequency and wavelength stay within 0.5% of their dt = 0.5-1 ms values is about 2 ms
+#: at M = 0.1, 4 ms at M = 0.3 and 8 ms on agar (0.4012 -> 0.4003 Hz, 0.6587 -> 0.6605 L);
+#: water and thin blends keep 1 ms (at 2 ms water's frequency moves 1.3% with 381 retries).
+DT_WATER, DT_AGAR, DT_EXPONENT = 1e-3, 8e-3, 0.6
+
+
+def automatic_dt(c_perp: float) -> float:
+    """The splitting step for a medium of normal drag ``c_perp`` (see DT_AGAR)."""
+    ratio = c_perp / AGAR_TOTAL[1]
+    return float(np.clip(DT_AGAR * ratio**DT_EXPONENT, DT_WATER, DT_AGAR))
+
+
 #: Smallest Newton tolerance on the scaled update: full Newton bottoms out at 1e-15 to
 #: 3e-15 in water and on agar (tests/test_worm_newton.py), so tighter never converges.
 MIN_TOLERANCE = 1e-13
@@ -162,7 +178,7 @@ def simulate_worm(
     *,
     body: WormBody | None = None,
     circuit: BCircuit | None = None,
-    dt: float = 1e-3,
+    dt: float | None = None,
     substeps: int = 1,
     order: int = 2,
     tolerance: float = 1e-9,
@@ -175,7 +191,8 @@ def simulate_worm(
     Args:
         medium: ``"water"``, ``"agar"``, a water-agar blend M in [0, 1], or a
             :class:`~undulate.media.ResistiveMedium` (c_par, c_perp per unit length).
-        dt: the operator-splitting (neural) step, s (1 ms in the model).
+        dt: the operator-splitting (neural) step, s (1 ms in the model); None: the
+            automatic step, 1 ms in water rising to 8 ms on agar (:func:`automatic_dt`).
         substeps: implicit mechanics steps per neural step.
         order: 1 (backward Euler) or 2 (BDF2) for the mechanics.
         tolerance: Newton tolerance on the scaled update (``|dx| / L`` and ``|dphi|``
@@ -188,8 +205,9 @@ def simulate_worm(
     """
     body = body or WormBody()
     circuit = circuit or BCircuit()
-    _check_run(duration, dt, substeps, order, tolerance)
     c_par, c_perp, label = worm_medium(medium, body.length)
+    dt = automatic_dt(c_perp) if dt is None else dt
+    _check_run(duration, dt, substeps, order, tolerance)
     mech = _mechanics(body, c_par, c_perp, nbar_macro_bug)
     integ = _integrator(dt, substeps, order, tolerance)
     arrays = _circuit_arrays(circuit, body)
