@@ -246,3 +246,19 @@ def test_simulate_cropped_skeletons_warns(data_dir):
     assert result.exit_code == 0, result.output
     out = json.loads(result.output[result.output.index("{") :])
     assert any("camera-cropped" in w and "pixels" in w for w in out["warnings"])
+
+
+def test_a_fresh_installation_says_once_that_it_compiles(monkeypatch):
+    """On a terminal, before any kernel is cached, a command prints one note that
+    compiled code is being built; with the cache present (or off a terminal), nothing."""
+    from click.testing import CliRunner
+
+    from undulate.cli import _common, main
+
+    monkeypatch.setattr(_common, "interactive", lambda: True)
+    monkeypatch.setattr(_common, "compiled_code_cached", lambda: False)
+    fresh = CliRunner().invoke(main, ["sheet", "--json"])
+    assert fresh.exit_code == 0 and "first run: building compiled code" in fresh.stderr
+    monkeypatch.setattr(_common, "compiled_code_cached", lambda: True)
+    cached = CliRunner().invoke(main, ["sheet", "--json"])
+    assert "building compiled code" not in cached.stderr

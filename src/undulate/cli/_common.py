@@ -52,6 +52,7 @@ def run_guarded(fn):
             # ValueError: not the main thread (e.g. inside a test runner thread)
             with contextlib.suppress(ValueError):
                 previous[sig] = signal.signal(sig, _raise_interrupted)
+    note_first_compilation()
     try:
         return fn()
     except (Fail, click.exceptions.Exit, click.exceptions.Abort, click.UsageError):
@@ -224,6 +225,30 @@ def check_outputs(**paths) -> None:
     for option, (path, formats) in paths.items():
         if path:
             check_output_path(path, formats, "--" + option.replace("_", "-"))
+
+
+def compiled_code_cached() -> bool:
+    """Whether Numba's cache holds compiled kernels of this installation (index files
+    beside the package's modules, or under ``$NUMBA_CACHE_DIR``)."""
+    import os
+    from pathlib import Path
+
+    roots = [Path(__file__).resolve().parents[1]]
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        roots.append(Path(os.environ["NUMBA_CACHE_DIR"]))
+    return any(next(root.rglob("*.nbi"), None) is not None for root in roots)
+
+
+def interactive() -> bool:
+    """Whether a person watches stderr (a terminal): notes meant for eyes only."""
+    return sys.stderr.isatty()
+
+
+def note_first_compilation() -> None:
+    """One line, on a terminal, before the first run of a fresh installation, whose
+    kernels compile on first use (later runs load them from the cache)."""
+    if interactive() and not compiled_code_cached():
+        note("first run: building compiled code (a minute or so, once; cached afterwards)")
 
 
 def note(text: str) -> None:
