@@ -90,3 +90,20 @@ def test_index_html_renders_in_a_headless_browser(report_dir, tmp_path):
     )
     assert shot.stat().st_size > 10_000
     print(f"screenshot of the report: {shot}")
+
+
+def test_the_report_says_what_a_figure_skipped(tmp_path, monkeypatch):
+    """Without a recordings folder the minimum-dissipation figure drops its recorded
+    worm, and the report says so in the figure's notes and on the page."""
+    from undulate.report import build_report, render_html
+
+    monkeypatch.delenv("UNDULATE_DATA", raising=False)
+    from undulate.figures import load
+
+    summary = load("minimum-dissipation").make(tmp_path, points=11)
+    report = build_report({"minimum-dissipation": summary}, "test", 1.0)
+    notes = report["figures"][0]["notes"]
+    assert notes and "skipped" in notes[0] and "UNDULATE_DATA" in notes[0]
+    page = tmp_path / "index.html"
+    render_html(report, tmp_path)
+    assert "UNDULATE_DATA" in page.read_text()

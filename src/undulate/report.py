@@ -566,6 +566,16 @@ def figure_claims(name: str, summary: dict) -> list[dict]:
         ]
 
 
+def figure_notes(summary: dict) -> list[str]:
+    """What a figure left out and why (summary values that say ``skipped: ...``, such
+    as a recorded-worm row without a recordings folder)."""
+    return [
+        f"{key}: {value}"
+        for key, value in summary.items()
+        if isinstance(value, str) and value.startswith("skipped")
+    ]
+
+
 def build_report(made: dict, command: str, seconds: float) -> dict:
     """``report.json``'s content from the figures made (name -> summary)."""
     import platform
@@ -584,6 +594,7 @@ def build_report(made: dict, command: str, seconds: float) -> dict:
                 "files": summary.get("files", []),
                 "seconds": summary.get("seconds"),
                 "claims": figure_claims(name, summary),
+                "notes": figure_notes(summary),
             }
         )
     return {
@@ -647,6 +658,7 @@ def _section(entry: dict) -> list[str]:
     if png:
         out.append(f"<figure><img class='figure' src='{e(png)}' alt='{e(entry['name'])}'>")
         out.append(f"<figcaption>{e(entry['caption'])}</figcaption></figure>")
+    out += [f"<p class='note'>{e(note)}</p>" for note in entry.get("notes", [])]
     if entry["claims"]:
         out += ["<table>", HEADER, *map(_claim_row, entry["claims"]), "</table>"]
     else:
