@@ -94,7 +94,7 @@ class StokesletOperator:
         g = -(self.w[:, None] * np.asarray(f, float).reshape(-1, 3))  # on the fluid
         if self.product == "direct":
             out = np.empty_like(g)
-            kernels.stokeslet_apply(self.x, np.ascontiguousarray(g), self.eps, out)
+            kernels.stokeslet_velocity(self.x, self.x, np.ascontiguousarray(g), self.eps, out)
             return out.ravel() / (8 * np.pi * self.mu)
         import fmm3dpy
 

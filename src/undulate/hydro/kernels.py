@@ -63,29 +63,39 @@ def stokeslet_mobility(x, w, eps, out):
             )
 
 
+@njit(cache=True, inline="always")
+def _stokeslet_times(rx, ry, rz, e2, gx, gy, gz):
+    """``[(r^2 + 2 e^2) g + (g . r) r] / (r^2 + e^2)^{3/2}``: one regularized Stokeslet
+    applied to g, without forming its block."""
+    r2 = rx * rx + ry * ry + rz * rz
+    d = (r2 + e2) ** 1.5
+    a = (r2 + 2.0 * e2) / d
+    dot = (rx * gx + ry * gy + rz * gz) / d
+    return a * gx + dot * rx, a * gy + dot * ry, a * gz + dot * rz
+
+
 @njit(cache=True, parallel=True)
 def stokeslet_velocity(y, x, g, eps, out):
     """``8 pi mu u(y_k) = sum_j S_eps_j(y_k - x_j) g_j`` at points ``y`` ``(M, 3)`` for
-    forces ``g`` ``(N, 3)`` on the fluid at nodes ``x`` (``out`` ``(M, 3)``)."""
+    forces ``g`` ``(N, 3)`` on the fluid at nodes ``x`` (``out`` ``(M, 3)``); with
+    ``y = x`` the matrix-free mobility product, O(N^2) work and O(N) memory."""
     for k in prange(y.shape[0]):
-        block = np.empty((3, 3))
         ux = 0.0
         uy = 0.0
         uz = 0.0
         for j in range(x.shape[0]):
-            _stokeslet_block(
+            vx, vy, vz = _stokeslet_times(
                 y[k, 0] - x[j, 0],
                 y[k, 1] - x[j, 1],
                 y[k, 2] - x[j, 2],
                 eps[j] * eps[j],
-                1.0,
-                block,
-                0,
-                0,
+                g[j, 0],
+                g[j, 1],
+                g[j, 2],
             )
-            ux += block[0, 0] * g[j, 0] + block[0, 1] * g[j, 1] + block[0, 2] * g[j, 2]
-            uy += block[1, 0] * g[j, 0] + block[1, 1] * g[j, 1] + block[1, 2] * g[j, 2]
-            uz += block[2, 0] * g[j, 0] + block[2, 1] * g[j, 1] + block[2, 2] * g[j, 2]
+            ux += vx
+            uy += vy
+            uz += vz
         out[k, 0] = ux
         out[k, 1] = uy
         out[k, 2] = uz
@@ -219,31 +229,6 @@ def blake_velocity(y, x, g, eps, out):
             )
             for a in range(3):
                 out[k, a] += block[a, 0] * g[j, 0] + block[a, 1] * g[j, 1] + block[a, 2] * g[j, 2]
-
-
-@njit(cache=True, parallel=True)
-def stokeslet_apply(x, g, eps, out):
-    """Matrix-free ``8 pi mu u_i = sum_j S_eps_j(x_i - x_j) g_j`` at the nodes
-    themselves (forces ``g`` on the fluid), O(N^2) work and O(N) memory."""
-    for i in prange(x.shape[0]):
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        for j in range(x.shape[0]):
-            rx = x[i, 0] - x[j, 0]
-            ry = x[i, 1] - x[j, 1]
-            rz = x[i, 2] - x[j, 2]
-            e2 = eps[j] * eps[j]
-            r2 = rx * rx + ry * ry + rz * rz
-            d = (r2 + e2) ** 1.5
-            a = (r2 + 2.0 * e2) / d
-            dot = (rx * g[j, 0] + ry * g[j, 1] + rz * g[j, 2]) / d
-            ux += a * g[j, 0] + dot * rx
-            uy += a * g[j, 1] + dot * ry
-            uz += a * g[j, 2] + dot * rz
-        out[i, 0] = ux
-        out[i, 1] = uy
-        out[i, 2] = uz
 
 
 @njit(cache=True)
