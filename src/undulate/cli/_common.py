@@ -227,6 +227,55 @@ def check_outputs(**paths) -> None:
             check_output_path(path, formats, "--" + option.replace("_", "-"))
 
 
+def helix_options(command):
+    """Decorator adding the flagellar helix options (defaults: the normal E. coli
+    filament), shared by ``bacterium`` and ``drag``; :func:`helix_from_options` builds
+    the helix from them."""
+    options = [
+        click.option("--helix-pitch", type=POSITIVE, default=2.22e-6, show_default=True, help="m."),
+        click.option(
+            "--helix-radius", type=POSITIVE, default=0.205e-6, show_default=True, help="m."
+        ),
+        click.option(
+            "--filament-length",
+            type=POSITIVE,
+            default=7e-6,
+            show_default=True,
+            help="Length along the helix axis, m.",
+        ),
+        click.option(
+            "--filament-radius",
+            type=POSITIVE,
+            default=0.01e-6,
+            show_default=True,
+            help="m (a bundle of N filaments: about sqrt(N) times one).",
+        ),
+        click.option(
+            "--handedness",
+            type=click.Choice(["left", "right"]),
+            default="left",
+            show_default=True,
+            help="The normal E. coli filament is left-handed.",
+        ),
+    ]
+    for option in reversed(options):
+        command = option(command)
+    return command
+
+
+def helix_from_options(o: dict):
+    """The :class:`~undulate.flagella.helix.Helix` of the :func:`helix_options`."""
+    from ..flagella.helix import Helix
+
+    return Helix(
+        o["helix_pitch"],
+        o["helix_radius"],
+        o["filament_length"],
+        o["filament_radius"],
+        o["handedness"],
+    )
+
+
 def compiled_code_cached() -> bool:
     """Whether Numba's cache holds compiled kernels of this installation (index files
     beside the package's modules, or under ``$NUMBA_CACHE_DIR``)."""

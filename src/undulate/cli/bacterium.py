@@ -12,6 +12,8 @@ from ._common import (
     check_outputs,
     emit,
     given,
+    helix_from_options,
+    helix_options,
     run_guarded,
 )
 
@@ -40,29 +42,7 @@ from ._common import (
     help="Spheroid width, m (a sphere's diameter).",
 )
 @click.option("--body-radius", type=POSITIVE, help="Sphere radius, m (with --body sphere).")
-@click.option("--helix-pitch", type=POSITIVE, default=2.22e-6, show_default=True, help="m.")
-@click.option("--helix-radius", type=POSITIVE, default=0.205e-6, show_default=True, help="m.")
-@click.option(
-    "--filament-length",
-    type=POSITIVE,
-    default=7e-6,
-    show_default=True,
-    help="Length along the helix axis, m.",
-)
-@click.option(
-    "--filament-radius",
-    type=POSITIVE,
-    default=0.01e-6,
-    show_default=True,
-    help="m (a bundle of N filaments: about sqrt(N) times one).",
-)
-@click.option(
-    "--handedness",
-    type=click.Choice(["left", "right"]),
-    default="left",
-    show_default=True,
-    help="The normal E. coli filament is left-handed.",
-)
+@helix_options
 @click.option("--viscosity", type=POSITIVE, default=1e-3, show_default=True, help="Pa s.")
 @click.option(
     "--drag",
@@ -161,20 +141,13 @@ def _motor(ctx, o):
 
 def _cell(ctx, o):
     from ..flagella.bacterium import Bacterium, CellBody
-    from ..flagella.helix import Helix
 
     check_drag_options(ctx, o)
     if o["body_radius"] is not None:
         if o["body_shape"] != "sphere":
             raise Fail("--body-radius applies to --body sphere (use --body-width)")
         o["body_width"] = 2 * o["body_radius"]
-    helix = Helix(
-        o["helix_pitch"],
-        o["helix_radius"],
-        o["filament_length"],
-        o["filament_radius"],
-        o["handedness"],
-    )
+    helix = helix_from_options(o)
     body = CellBody(o["body_shape"], o["body_length"], o["body_width"])
     return Bacterium(
         helix, body, _motor(ctx, o), o["viscosity"], o["drag"], o["c_par"], o["c_perp"]

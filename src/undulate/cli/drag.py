@@ -5,7 +5,15 @@ from __future__ import annotations
 
 import click
 
-from ._common import POSITIVE, Number, Numbers, emit, run_guarded
+from ._common import (
+    POSITIVE,
+    Number,
+    Numbers,
+    emit,
+    helix_from_options,
+    helix_options,
+    run_guarded,
+)
 
 
 @click.command("drag")
@@ -30,15 +38,7 @@ from ._common import POSITIVE, Number, Numbers, emit, run_guarded
     show_default=True,
     help="Torus centreline and tube radii CENTRE,TUBE (m).",
 )
-@click.option("--helix-pitch", type=POSITIVE, default=2.22e-6, show_default=True, help="m.")
-@click.option("--helix-radius", type=POSITIVE, default=0.205e-6, show_default=True, help="m.")
-@click.option(
-    "--filament-length", type=POSITIVE, default=7e-6, show_default=True, help="Along the axis, m."
-)
-@click.option("--filament-radius", type=POSITIVE, default=0.01e-6, show_default=True, help="m.")
-@click.option(
-    "--handedness", type=click.Choice(["left", "right"]), default="left", show_default=True
-)
+@helix_options
 @click.option(
     "--hydro",
     type=click.Choice(["rft", "sbt", "stokeslets"]),
@@ -83,17 +83,7 @@ def _run(o):
     from ..hydro.drag import body_drag
     from ..summary import DRAG_UNITS
 
-    helix = None
-    if o["shape"] == "helix":
-        from ..flagella.helix import Helix
-
-        helix = Helix(
-            o["helix_pitch"],
-            o["helix_radius"],
-            o["filament_length"],
-            o["filament_radius"],
-            o["handedness"],
-        )
+    helix = helix_from_options(o) if o["shape"] == "helix" else None
     result = body_drag(
         o["shape"],
         o["hydro"],
