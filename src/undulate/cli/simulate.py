@@ -8,7 +8,6 @@ from ._common import (
     COUNT,
     POSITIVE,
     Fail,
-    Number,
     check_outputs,
     emit,
     given,
@@ -16,6 +15,7 @@ from ._common import (
     refuse_inapplicable,
     run_guarded,
 )
+from ._hydro import hydro_model_options, planar_hydro_from_options, wave_options
 
 GAIT_NAMES = ("sinusoid", "travelling-wave", "crawl", "crawl-sinusoid", "swim")
 #: Below these the O(h^2) step error of the solver reaches about a per cent.
@@ -118,42 +118,12 @@ def choose_medium(ctx, wavelength, length):
 @click.option(
     "--frequency", type=POSITIVE, help="Undulation frequency of a gait (Hz; default per gait)."
 )
-@click.option(
-    "--amplitude",
-    type=POSITIVE,
-    help="Wave amplitude of a gait: tangent-angle amplitude (rad) for travelling-wave, "
-    "crawl and swim; A/lambda for sinusoid and crawl-sinusoid.",
-)
-@click.option(
-    "--waves",
-    type=POSITIVE,
-    help="Waves on the body of a gait (sinusoid: wavelengths along x per body length).",
-)
-@click.option(
-    "--hydro",
-    type=click.Choice(["rft", "sbt", "stokeslets"]),
-    default="rft",
-    show_default=True,
-    help="Local drag (the medium options), slender-body theory or regularized "
-    "Stokeslets (viscosity from --viscosity, default water 1e-3 Pa s).",
-)
-@click.option(
-    "--slenderness",
-    type=Number(low=0, high=0.2, low_open=True),
-    default=0.01,
-    show_default=True,
-    help="Body radius over length a/L, for --hydro sbt or stokeslets.",
-)
-@click.option(
-    "--radius-profile",
-    type=click.Choice(["spheroidal", "uniform"]),
-    help="Radius along the body for sbt/stokeslets (default: spheroidal for sbt, "
-    "uniform for stokeslets).",
-)
-@click.option(
-    "--wall-distance",
-    type=POSITIVE,
-    help="Stokeslets only: the body swims in a plane this far (m) above a no-slip wall.",
+@wave_options
+@hydro_model_options(
+    "rft",
+    0.01,
+    "Local drag (the medium options), slender-body theory or regularized Stokeslets "
+    "(viscosity from --viscosity, default water 1e-3 Pa s).",
 )
 @click.option("--cycles", type=POSITIVE, default=2.0, show_default=True, help="Cycles to simulate.")
 @click.option("--frames-per-cycle", type=COUNT, default=200, show_default=True)
@@ -273,14 +243,7 @@ def _hydro(ctx, o):
         if given(ctx, name):
             raise Fail(f"--{name.replace('_', '-')} is for --hydro rft (local drag)")
     mu = o["viscosity"] or 1e-3
-    hydro = planar_hydro(
-        o["hydro"],
-        mu,
-        o["slenderness"] * o["length"],
-        o["length"],
-        o["radius_profile"],
-        o["wall_distance"],
-    )
+    hydro = planar_hydro_from_options(o, mu)
     local = planar_hydro("rft", mu, hydro.radius, o["length"]).model
     medium = media.ResistiveMedium(
         local.c_par, local.c_perp, mu, name=f"{o['hydro']} (labelled by its local limit)"
