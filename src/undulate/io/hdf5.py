@@ -27,16 +27,20 @@ from ..errors import FormatError
 from .recording import Recording, parse_length, require_array_size, require_real
 
 
-def read_hdf5(path, *, worm_id: str | None = None, pixel_size: float | None = None) -> Recording:
-    """Read one worm's skeletons from an HDF5 file (see the module docstring)."""
+def open_hdf5(path: Path):
+    """The HDF5 file at ``path`` opened for reading, or one clear error."""
     import h5py
 
-    path = Path(path)
     try:
-        f = h5py.File(path, "r")
+        return h5py.File(path, "r")
     except OSError as exc:
         raise FormatError(path, f"not a readable HDF5 file ({exc})") from None
-    with f:
+
+
+def read_hdf5(path, *, worm_id: str | None = None, pixel_size: float | None = None) -> Recording:
+    """Read one worm's skeletons from an HDF5 file (see the module docstring)."""
+    path = Path(path)
+    with open_hdf5(path) as f:
         if "skeleton" in f and "trajectories_data" in f:
             return _tierpsy(
                 path, f["skeleton"], f["trajectories_data"], worm_id, pixel_size, pixels=True

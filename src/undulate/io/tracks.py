@@ -146,11 +146,9 @@ def _read_npz(path: Path):
 def _read_hdf5(path: Path):
     import h5py
 
-    try:
-        f = h5py.File(path, "r")
-    except OSError as exc:
-        raise FormatError(path, f"not a readable HDF5 file ({exc})") from None
-    with f:
+    from .hdf5 import open_hdf5
+
+    with open_hdf5(path) as f:
         arrays = [
             k
             for k, v in f.items()
