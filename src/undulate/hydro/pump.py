@@ -32,7 +32,7 @@ import numpy as np
 from ..errors import InputError, ParameterError, require_positive
 from .bodies import FilamentNodes
 from .models import RegularizedStokeslets
-from .swim import PlanarHydro, step_forces
+from .swim import PlanarHydro, step_forces, step_nodes
 
 ANCHORS = ("head", "clamped")
 
@@ -200,15 +200,14 @@ def cilia_carpet(
 
 
 def _carpet_nodes(a: np.ndarray, b: np.ndarray, radius: float):
-    """Force nodes of all cilia at the mid-step, and their displacements over the step:
-    ``a``, ``b`` ``(cilia, vertices, 3)``."""
-    mid_a, mid_b = 0.5 * (a[:, 1:] + a[:, :-1]), 0.5 * (b[:, 1:] + b[:, :-1])
-    chord = 0.5 * ((a[:, 1:] - a[:, :-1]) + (b[:, 1:] - b[:, :-1]))
-    h = np.linalg.norm(chord, axis=-1)
+    """Force nodes of all cilia for the step from ``a`` to ``b`` ``(cilia, vertices,
+    3)`` (each as the swimmers' :func:`~undulate.hydro.swim.step_nodes`), and their
+    displacements over the step."""
+    steps = [step_nodes(a[c], b[c], radius, "uniform") for c in range(len(a))]
     nodes = FilamentNodes(
-        (0.5 * (mid_a + mid_b)).reshape(-1, 3),
-        (chord / h[..., None]).reshape(-1, 3),
-        h.ravel(),
-        np.full(h.size, radius),
+        *(
+            np.concatenate([getattr(n, f) for n, _ in steps])
+            for f in ("nodes", "tangents", "weights", "radius")
+        )
     )
-    return nodes, (mid_b - mid_a).reshape(-1, 3)
+    return nodes, np.concatenate([shift for _, shift in steps])
