@@ -141,6 +141,13 @@ class RegularizedStokeslets:
 
     def blobs(self, body) -> np.ndarray:
         """Blob size at each node (m), checked against the node spacing."""
+        return self._blobs(self._nodes(body))
+
+    def _nodes(self, body):
+        """A surface as it is; a filament's nodes, checked once."""
+        return body if isinstance(body, Surface) else filament_nodes(body, self.name)
+
+    def _blobs(self, body) -> np.ndarray:
         if isinstance(body, Surface):
             eps = np.broadcast_to(np.asarray(body.blob, float), body.weights.shape).copy()
             small = np.flatnonzero(eps < MIN_SURFACE_BLOB * np.sqrt(body.weights))
@@ -151,7 +158,6 @@ class RegularizedStokeslets:
                     f"{small[0]}: the surface is under-resolved"
                 )
             return eps
-        body = filament_nodes(body, self.name)
         eps = self.blob_factor * body.radius
         h = body.weights
         coarse = np.flatnonzero(h > eps * (1 + 1e-9))
@@ -165,9 +171,8 @@ class RegularizedStokeslets:
         return eps
 
     def mobility(self, body) -> np.ndarray:
-        eps = self.blobs(body)
-        if not isinstance(body, Surface):
-            body = filament_nodes(body, self.name)
+        body = self._nodes(body)
+        eps = self._blobs(body)
         x = np.ascontiguousarray(body.nodes, dtype=float)
         require_dense_size(len(x), self.name)
         A = np.empty((3 * len(x), 3 * len(x)))
