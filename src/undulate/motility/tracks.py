@@ -29,10 +29,12 @@ recall, precision and bias of the detector on them.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from itertools import pairwise
 
 import numpy as np
 
 from ..errors import ParameterError
+from ..io.recording import runs
 from ..io.tracks import Track
 
 
@@ -104,17 +106,14 @@ def split(track: Track, settings: DetectorSettings):
 
 
 def _good_runs(ok: np.ndarray, breaks: np.ndarray):
-    """(start, stop) of runs of valid frames, also cut at ``breaks``: a run starts at a
-    valid frame after an invalid one or at a break, and stops before the next invalid
-    frame or break."""
-    n = len(ok)
-    cut = np.zeros(n + 1, dtype=bool)
-    cut[breaks] = True
-    before = np.concatenate([[False], ok[:-1]])
-    starts = np.flatnonzero(ok & (~before | cut[:n]))
-    after = np.concatenate([ok[1:], [False]])
-    stops = np.flatnonzero(ok & (~after | cut[1:])) + 1
-    return [(int(a), int(b)) for a, b in zip(starts, stops, strict=True)]
+    """(start, stop) of runs of valid frames (:func:`undulate.io.recording.runs`), also
+    cut at ``breaks`` (sorted frame indices)."""
+    out = []
+    for start, stop in runs(ok):
+        inside = breaks[(breaks > start) & (breaks < stop)]
+        edges = [int(start), *map(int, inside), int(stop)]
+        out += list(pairwise(edges))
+    return out
 
 
 def _unit(v):
