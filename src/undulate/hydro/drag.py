@@ -14,10 +14,9 @@ import numpy as np
 from ..bodies3d import spheroid_drag
 from ..errors import ParameterError
 from .bodies import Filament, Surface
-from .models import LocalDrag, RegularizedStokeslets, SlenderBody
+from .models import model_by_name
 from .solve import resistance
 
-HYDRO_MODELS = ("rft", "sbt", "stokeslets")
 BODIES = ("spheroid", "torus", "helix")
 
 
@@ -30,16 +29,6 @@ def ring_drag(centre_radius: float, tube_radius: float, viscosity: float) -> dic
         "force_axial": 8 * np.pi**2 * viscosity * centre_radius / (log + 0.5),
         "torque_axial": 4 * np.pi**2 * viscosity * centre_radius**3 / (log - 2),
     }
-
-
-def _model(hydro: str, viscosity: float, body) -> object:
-    if hydro == "sbt":
-        return SlenderBody(viscosity)
-    if hydro == "stokeslets":
-        return RegularizedStokeslets(viscosity)
-    if hydro == "rft":
-        return LocalDrag.slender_body_limit(viscosity, body.length, float(np.max(body.radius)))
-    raise ParameterError(f"hydro must be one of {HYDRO_MODELS}, got {hydro!r}")
 
 
 def body_drag(
@@ -81,7 +70,14 @@ def body_drag(
         axial, transverse = 0, 1
     else:
         raise ParameterError(f"body must be one of {BODIES}, got {shape!r}")
-    model = _model(hydro, viscosity, body)
+    # the local-drag coefficients need a filament's length and radius (RFT is not offered
+    # on surfaces: a spheroid in regularized Stokeslets is the only surface body)
+    length, radius = (
+        (body.length, float(np.max(body.radius)))
+        if isinstance(body, Filament)
+        else (np.nan, np.nan)
+    )
+    model = model_by_name(hydro, viscosity, length, radius)
     centre_point = np.average(body.nodes, axis=0, weights=body.weights)
     R = resistance(body, model, centre=centre_point)
     return {

@@ -260,3 +260,25 @@ def require_above_wall(points: np.ndarray, what: str) -> None:
             f"{what} {k} is at z = {points[k, 2]:.3g} m: on or through the wall z = 0 "
             f"({below.size} of {len(points)} are); the fluid is z > 0"
         )
+
+
+#: The models by name, as the command line spells them.
+MODEL_NAMES = ("rft", "sbt", "stokeslets")
+
+
+def model_by_name(
+    name: str, viscosity: float, length: float, radius: float, wall: bool = False
+) -> Hydrodynamics:
+    """The model ``name`` for a body of ``length`` and maximum ``radius`` (m): ``rft``
+    the consistent local coefficients (:meth:`LocalDrag.slender_body_limit`), ``sbt``
+    slender-body theory, ``stokeslets`` regularized Stokeslets (above the wall z = 0
+    with ``wall``, the only model that has one)."""
+    if name not in MODEL_NAMES:
+        raise ParameterError(f"hydro must be one of {MODEL_NAMES}, got {name!r}")
+    if wall and name != "stokeslets":
+        raise ParameterError("a wall distance needs --hydro stokeslets (the wall's image system)")
+    if name == "rft":
+        return LocalDrag.slender_body_limit(viscosity, length, radius)
+    if name == "sbt":
+        return SlenderBody(viscosity)
+    return RegularizedStokeslets(viscosity, wall=wall)

@@ -213,28 +213,15 @@ class PlanarHydro:
         }
 
 
-#: Hydrodynamic models of planar gaits by name.
-PLANAR_MODELS = ("rft", "sbt", "stokeslets")
-
-
 def planar_hydro(
     name: str, viscosity: float, radius: float, length: float, profile=None, wall_distance=None
 ) -> PlanarHydro:
-    """The :class:`PlanarHydro` of model ``name`` for a body of ``length`` and maximum
-    ``radius`` (m): ``rft`` the consistent local coefficients (slender-body limit),
-    ``sbt`` slender-body theory (spheroidal profile by default), ``stokeslets``
-    regularized Stokeslets (uniform profile by default; with ``wall_distance``, above
-    the wall z = 0)."""
-    from .models import LocalDrag, RegularizedStokeslets, SlenderBody
+    """The :class:`PlanarHydro` of model ``name`` (:func:`~undulate.hydro.models.
+    model_by_name`) for a body of ``length`` and maximum ``radius`` (m), with a
+    spheroidal radius profile by default, uniform for regularized Stokeslets; with
+    ``wall_distance``, above the wall z = 0."""
+    from .models import model_by_name
 
-    if name not in PLANAR_MODELS:
-        raise ParameterError(f"hydro must be one of {PLANAR_MODELS}, got {name!r}")
-    if wall_distance is not None and name != "stokeslets":
-        raise ParameterError("a wall distance needs --hydro stokeslets (the wall's image system)")
-    model = {
-        "rft": lambda: LocalDrag.slender_body_limit(viscosity, length, radius),
-        "sbt": lambda: SlenderBody(viscosity),
-        "stokeslets": lambda: RegularizedStokeslets(viscosity, wall=wall_distance is not None),
-    }[name]()
+    model = model_by_name(name, viscosity, length, radius, wall=wall_distance is not None)
     default = "uniform" if name == "stokeslets" else "spheroidal"
     return PlanarHydro(model, radius, profile or default, wall_distance)
