@@ -14,21 +14,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import geometry, theory
+from .. import theory
 from ..gaits.waves import travelling_wave
 from ..hydro import SlenderBody
 from ..hydro.swim import swim_shapes
 from ..media import ResistiveMedium
-from ..solver import integrate_poses, solve_shapes
+from ..solver import solve_shapes
+from ..solver.core import net_displacement
 from ._common import colormap, save_figure, save_table, subplots
 
 TITLE = "Local drag against slender-body theory: the error map over a/L and waves"
 
 
 def _distance(solution, shapes) -> float:
-    poses = integrate_poses(solution.twists)
-    centroid = geometry.apply_poses(poses, shapes).mean(axis=1)
-    return float(centroid[-1, 0] - centroid[0, 0])
+    return float(net_displacement(solution, shapes)[0])
 
 
 def error_map(slenderness, waves, segments: int = 40, frames: int = 40) -> dict:

@@ -13,22 +13,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import geometry
 from ..gaits.waves import builtin
 from ..hydro import resistance
 from ..hydro.models import LocalDrag
 from ..hydro.pump import tethered_swimmer
 from ..hydro.swim import PlanarHydro, planar_hydro, step_nodes, swim_shapes
-from ..solver import integrate_poses
+from ..solver.core import net_displacement
 from ._common import save_figure, save_table, subplots
 
 TITLE = "The tethered worm: anchor force against K, and in three hydrodynamic models"
 
 
 def _free_speed(solution, shapes, duration) -> float:
-    poses = integrate_poses(solution.twists)
-    centroid = geometry.apply_poses(poses, shapes).mean(axis=1)
-    return float(np.linalg.norm(centroid[-1] - centroid[0]) / duration)
+    return float(np.linalg.norm(net_displacement(solution, shapes)) / duration)
 
 
 def _identity_error(shapes, t, hydro) -> float:

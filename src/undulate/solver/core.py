@@ -221,6 +221,15 @@ def integrate_poses(twists: np.ndarray, start_pose=(0.0, 0.0, 0.0)) -> np.ndarra
     return geometry.compose_poses(np.asarray(start_pose, dtype=float), geometry.se2_exp(twists))
 
 
+def net_displacement(solution: StepSolution, shapes) -> np.ndarray:
+    """Lab-frame displacement ``(2,)`` (m) of the mean of the points of ``shapes``
+    ``(frames, points, 2)`` from the first frame to the last, moved by ``solution``'s
+    steps from the identity pose."""
+    poses = integrate_poses(solution.twists)
+    centroid = geometry.apply_poses(poses, np.asarray(shapes)).mean(axis=1)
+    return centroid[-1] - centroid[0]
+
+
 def check_time(time, frames: int) -> np.ndarray:
     """Validate a time vector (s): finite, one per frame, strictly increasing."""
     t = np.asarray(time, dtype=float)
