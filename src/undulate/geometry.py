@@ -343,23 +343,27 @@ def to_body_frame(lab_points: np.ndarray):
     return body, np.column_stack([origin, angle])
 
 
-def undo_head_tail_swaps(xy: np.ndarray, segments) -> int:
-    """Undo head/tail swaps of a tracker inside each run of frames (in place).
-
-    ``xy`` is ``(frames, points, dim)``, ``segments`` slices of consecutive frames. A frame
+def head_tail_parity(xy: np.ndarray, segments) -> np.ndarray:
+    """Which frames of ``xy (frames, points, dim)`` a tracker recorded tail first relative
+    to the first frame of their run (``segments``: slices of consecutive frames): a frame
     is swapped relative to the previous one when its reversed point order lies closer to
-    it; the first frame of each segment keeps its order. Returns how many frames were
-    reversed."""
-    flipped = 0
+    it. Returns a boolean mask over all frames (False outside segments)."""
+    parity = np.zeros(len(xy), dtype=bool)
     for seg in segments:
         p = xy[seg]
         same = np.sum((p[1:] - p[:-1]) ** 2, axis=(1, 2))
         rev = np.sum((p[1:, ::-1] - p[:-1]) ** 2, axis=(1, 2))
-        parity = np.concatenate([[0], np.cumsum(rev < same) % 2]).astype(bool)
-        p[parity] = p[parity, ::-1]
-        xy[seg] = p
-        flipped += int(parity.sum())
-    return flipped
+        parity[seg] = np.concatenate([[0], np.cumsum(rev < same) % 2]).astype(bool)
+    return parity
+
+
+def undo_head_tail_swaps(xy: np.ndarray, segments) -> int:
+    """Undo head/tail swaps of a tracker inside each run of frames (in place; see
+    :func:`head_tail_parity`); the first frame of each segment keeps its order. Returns
+    how many frames were reversed."""
+    parity = head_tail_parity(xy, segments)
+    xy[parity] = xy[parity, ::-1]
+    return int(parity.sum())
 
 
 # --- SE(3) -------------------------------------------------------------------------------

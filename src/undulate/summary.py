@@ -129,7 +129,9 @@ ESTIMATE_UNITS = {
             "resolution_correction.order",
             "resolution_correction.interval_widening_log_K",
             "bias_correction.replicates",
-            "bias_correction.factor",
+            "bias_correction.anisotropy_factor",
+            "bias_correction.anisotropy_factor_se",
+            "bias_correction.replicates_off_top",
             "bias_correction.replicate_sd_log_K",
         )
     },

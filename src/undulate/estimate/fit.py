@@ -295,8 +295,9 @@ def _window_bootstrap(fit: _Fit, replicates: int, rng) -> tuple[np.ndarray, np.n
 def _pseudo_recording(recording, prep: Prepared, problem: _Problem, poses, sigma: float, rng):
     """A parametric-bootstrap recording: the denoised shapes moved as the solver's
     ``poses`` (all fine frames, at the estimate) from each segment's observed start,
-    sampled at the recorded frames, plus Gaussian noise of ``sigma`` (m) on every
-    coordinate."""
+    sampled at the recorded frames, plus fresh tracker noise: of the measured model
+    (``prep.noise``, correlated along the body and between frames) where there is one,
+    else Gaussian noise of ``sigma`` (m) on every coordinate."""
     from ..io import Recording
 
     xy = np.full(prep.xy.shape, np.nan)
@@ -304,31 +305,83 @@ def _pseudo_recording(recording, prep: Prepared, problem: _Problem, poses, sigma
         problem.segments, problem.frame_index, problem.observed_poses, problem.bodies, strict=True
     ):
         xy[seg] = geometry.apply_poses(_predicted_poses(poses, index, obs[0]), body)
-    xy += rng.normal(0.0, sigma, size=xy.shape)
+    if prep.noise is not None:
+        xy = prep.noise.perturb(xy, problem.segments, rng)
+    else:
+        xy += rng.normal(0.0, sigma, size=xy.shape)
     return Recording(prep.t, xy, source=f"{recording.source} (parametric replicate)")
 
 
+def anisotropy(K):
+    """Drag anisotropy ``a = (K - 1) / (K + 1) = (c_perp - c_par) / (c_perp + c_par)``,
+    in (-1, 1); K = 1 (isotropic drag) is a = 0 and K -> infinity is a -> 1."""
+    K = np.asarray(K, dtype=float)
+    return np.where(np.isinf(K), 1.0, (K - 1) / (K + 1))
+
+
+def drag_ratio(a):
+    """Inverse of :func:`anisotropy`: ``K = (1 + a) / (1 - a)`` (inf at a >= 1)."""
+    a = np.asarray(a, dtype=float)
+    with np.errstate(divide="ignore"):
+        return np.where(a >= 1, np.inf, (1 + a) / (1 - np.minimum(a, 1)))
+
+
+@dataclass
+class _NoiseCalibration:
+    """How tracker noise inflates the fitted anisotropy, from parametric replicates at the
+    estimate: ``a_fit = factor a_true`` (noise that tilts the skeleton's segments mixes the
+    drag towards isotropy in the model, so the fit answers with a larger anisotropy; see
+    :mod:`~undulate.estimate.noise`), and the replicates' spread of log K."""
+
+    factor: float = 1.0
+    factor_se: float = 0.0
+    spread_log_K: float = 0.0
+    replicates: int = 0
+    top_edge: int = 0
+
+    def correct(self, a, side: int = 0):
+        """True anisotropy for fitted ``a``; ``side`` -1 / +1 gives the low / high end of
+        its 95% range (over the factor's own 95% interval)."""
+        if side == 0:
+            return a / self.factor
+        ends = [a / max(self.factor + k * 1.96 * self.factor_se, 1e-12) for k in (-1, 1)]
+        return min(ends) if side < 0 else max(ends)
+
+
 def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
-    """Bias of the whole procedure (denoising + fit) at ``K_hat``, by parametric bootstrap:
-    mean and sd of log K over replicates made from the denoised shapes at ``K_hat`` with
-    the estimated tracker noise (Efron & Tibshirani 1993, ch. 10); ``poses`` are the
-    solver's poses at ``K_hat``."""
+    """Noise calibration at ``K_hat`` by parametric bootstrap (Efron & Tibshirani 1993,
+    ch. 10): replicates made from the denoised shapes moved at ``K_hat`` with fresh
+    tracker noise are denoised and fitted like the recording; the mean ratio of their
+    fitted anisotropy to that of ``K_hat`` is the inflation factor (the anisotropy, not
+    log K, is what noise scales; a replicate whose fit runs off the top counts as a = 1).
+    ``poses`` are the solver's poses at ``K_hat``."""
     sigma = prep.report["denoising"]["noise_fraction_of_length"] * prep.body_length
-    if replicates == 0 or not sigma > 0 or not prep.report["denoising"]["applied"]:
-        return 0.0, 0.0, 0
+    noisy = prep.noise is not None or sigma > 0
+    if replicates == 0 or not noisy or not prep.report["denoising"]["applied"]:
+        return _NoiseCalibration()
     lo, hi = fit.K_grid[0], fit.K_grid[-1]
-    local = np.geomspace(max(lo, K_hat / 2), min(hi, K_hat * 2), 21)
-    logs = []
+    local = np.geomspace(max(lo, K_hat / 2), min(hi, max(K_hat * 8, K_hat + 1)), 31)
+    fits = []
     for _ in range(replicates):
         pseudo = _pseudo_recording(recording, prep, fit.problem, poses, sigma, rng)
         replica = prepare(pseudo, n_points=settings["n_points"], denoise=True)
-        logs.append(
-            _fit(
-                replica, local, settings["window"], settings["substeps"], settings["refine"]
-            ).log_best
+        fits.append(
+            _fit(replica, local, settings["window"], settings["substeps"], settings["refine"])
         )
-    logs = np.asarray(logs)
-    return float(logs.mean() - np.log(K_hat)), float(logs.std(ddof=1)), replicates
+    logs = np.array([f.log_best for f in fits])
+    top = np.array([f.on_edge and f.log_best >= np.log(local[-1]) for f in fits])
+    a_rep = np.where(top, 1.0, anisotropy(np.exp(logs)))
+    a_hat = float(anisotropy(K_hat))
+    if abs(a_hat) < 1e-9:
+        return _NoiseCalibration(1.0, 0.0, float(logs.std(ddof=1)), replicates, int(top.sum()))
+    ratios = a_rep / a_hat
+    return _NoiseCalibration(
+        factor=float(ratios.mean()),
+        factor_se=float(ratios.std(ddof=1) / np.sqrt(replicates)),
+        spread_log_K=float(logs[~top].std(ddof=1)) if (~top).sum() > 1 else 0.0,
+        replicates=replicates,
+        top_edge=int(top.sum()),
+    )
 
 
 def estimate_k(
@@ -385,7 +438,8 @@ def estimate_k(
     rng = np.random.default_rng(seed)
     boot_log, boot_top = _window_bootstrap(fit, int(bootstrap), rng)
     warnings = []
-    K_value, lower_bound, bias, spread, used = float(np.exp(fit.log_best)), None, 0.0, 0.0, 0
+    K_value, lower_bound = float(np.exp(fit.log_best)), None
+    calibration, boot_K = _NoiseCalibration(), np.exp(boot_log)
     resolution = {"applied": False, "points": prep.xy.shape[1], "correction_log_K": None}
     n_windows = len(fit.problem.observed)
     predicted, poses = fit.problem.predicted(K_value)
@@ -402,19 +456,34 @@ def estimate_k(
             f"to resolve); K >= {lower_bound:.3g} with 95% confidence"
         )
     else:
-        bias, spread, used = _calibrate(
+        calibration = _calibrate(
             recording, prep, fit, K_value, poses, settings, int(calibrate), rng
         )
         resolution = _resolution_error(prep, fit.log_best, (lo, hi), settings)
         shift = resolution["correction_log_K"] or 0.0
         widen = resolution.get("interval_widening_log_K", 0.0)
-        ci95 = _interval(boot_log, boot_top, fit.log_best, bias + shift, spread, used, widen)
-        K_value = float(np.exp(fit.log_best - bias - shift))
+        log_fit = fit.log_best - shift
+        log_lo, log_hi = _fit_interval(boot_log - shift, log_fit, calibration.spread_log_K, widen)
+        a_true = calibration.correct(float(anisotropy(np.exp(log_fit))))
+        K_lo = float(drag_ratio(calibration.correct(float(anisotropy(np.exp(log_lo))), -1)))
+        K_hi = float(drag_ratio(calibration.correct(float(anisotropy(np.exp(log_hi))), +1)))
+        boot_K = drag_ratio(calibration.correct(anisotropy(np.exp(boot_log - shift))))
         warnings.extend(_resolution_warnings(resolution))
-        if ci95[1] is None:
+        if a_true >= 1:
+            lower_bound, K_value, ci95 = K_lo, None, (K_lo, None)
             warnings.append(
-                f"the upper end of the 95% interval is not constrained within K <= {hi:g}"
+                "tracker noise accounts for all the slip seen: the skeletons' noise tilts "
+                f"their segments as much as the medium lets the body slip; K >= {K_lo:.3g} "
+                "with 95% confidence"
             )
+        else:
+            K_value = float(drag_ratio(a_true))
+            open_top = boot_top.mean() > 0.025 or not np.isfinite(K_hi)
+            ci95 = (K_lo, None if open_top else K_hi)
+            if open_top:
+                warnings.append(
+                    f"the upper end of the 95% interval is not constrained within K <= {hi:g}"
+                )
     if n_windows < 10:
         warnings.append(f"only {n_windows} windows: the bootstrap interval is unreliable")
     e_best = fit.problem.errors(predicted)
@@ -423,10 +492,14 @@ def estimate_k(
     report = dict(prep.report)
     report["resolution_correction"] = resolution
     report["bias_correction"] = {
-        "replicates": used,
-        "factor": float(np.exp(-bias)),
-        "replicate_sd_log_K": spread,
-        "method": "parametric bootstrap of denoising + fit at the estimate",
+        "replicates": calibration.replicates,
+        "anisotropy_factor": calibration.factor,
+        "anisotropy_factor_se": calibration.factor_se,
+        "replicate_sd_log_K": calibration.spread_log_K,
+        "replicates_off_top": calibration.top_edge,
+        "method": "parametric bootstrap of denoising + fit at the estimate, with noise of "
+        "the measured tracker-noise model; the fitted anisotropy (K - 1) / (K + 1) is "
+        "divided by the mean inflation factor of the replicates",
     }
     return KEstimate(
         K=K_value,
@@ -439,7 +512,7 @@ def estimate_k(
         explained=float(1 - e_best.sum() / null.sum()) if null.sum() > 0 else 0.0,
         K_grid=fit.K_grid,
         profile=fit.errors.sum(axis=0),
-        bootstrap=np.exp(boot_log - bias),
+        bootstrap=boot_K,
         observed=fit.problem.observed,
         predicted=predicted,
         observed_path=obs_path,
@@ -489,17 +562,14 @@ def _resolution_warnings(resolution: dict) -> list[str]:
     ]
 
 
-def _interval(boot_log, boot_top, log_best, bias, spread, replicates, widen=0.0):
-    """95% interval: window-bootstrap percentiles shifted by the bias correction, each side
-    at least the parametric replicates' 1.96 sd, widened by the bias estimate's own error
-    and by ``widen`` (log K, the resolution uncertainty), in quadrature."""
+def _fit_interval(boot_log, log_fit, spread, widen=0.0):
+    """95% interval of the fitted log K (before the noise correction): window-bootstrap
+    percentiles about ``log_fit``, each side at least the parametric replicates' 1.96 sd,
+    widened by ``widen`` (log K, the resolution uncertainty) in quadrature."""
     lo_q, hi_q = np.percentile(boot_log, [2.5, 97.5])
-    extra = np.hypot(1.96 * spread / np.sqrt(replicates) if replicates else 0.0, widen)
-    below = np.hypot(max(log_best - lo_q, 1.96 * spread), extra)
-    above = np.hypot(max(hi_q - log_best, 1.96 * spread), extra)
-    centre = log_best - bias
-    upper = None if boot_top.mean() > 0.025 else float(np.exp(centre + above))
-    return float(np.exp(centre - below)), upper
+    below = np.hypot(max(log_fit - lo_q, 1.96 * spread), widen)
+    above = np.hypot(max(hi_q - log_fit, 1.96 * spread), widen)
+    return log_fit - below, log_fit + above
 
 
 def _predicted_poses(poses: np.ndarray, index: np.ndarray, start: np.ndarray) -> np.ndarray:

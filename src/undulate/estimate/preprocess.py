@@ -22,6 +22,7 @@ import numpy as np
 from .. import geometry
 from ..errors import InputError
 from ..io.recording import runs
+from .noise import TrackerNoise, measure_tracker_noise
 
 #: Body lengths outside this fraction of the median are set aside.
 LENGTH_TOLERANCE = 0.25
@@ -43,6 +44,8 @@ class Prepared:
         segments: runs of frames to use, as slices (each >= 2 frames).
         body_length: median body length (m).
         report: what was done, JSON-ready (``denoising`` is its own entry).
+        noise: the tracker noise measured in time (:mod:`~undulate.estimate.noise`), or
+            None where the recording is too short or too coarse to measure it.
     """
 
     t: np.ndarray
@@ -50,6 +53,7 @@ class Prepared:
     segments: list
     body_length: float
     report: dict = field(default_factory=dict)
+    noise: TrackerNoise | None = None
 
 
 def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
@@ -59,11 +63,13 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
     present = recording.valid & (geometry.body_length(np.nan_to_num(recording.xy)) > 0)
     raw = recording.xy[present].copy()
     sigma = noise_sd(raw, axis=1) if recording.points >= 9 else 0.0
-    space = _denoise_space(raw, sigma) if denoise else {"space_window_points": None}
     # never resample past the recorded resolution: points interpolated along straight
     # chords would turn a coarse skeleton into a polygon and bias K; the fit refines the
     # recorded points by cubic splines instead
     n_points = min(int(n_points), recording.points)
+    rough = np.full((recording.frames, n_points, 2), np.nan)
+    rough[present] = geometry.resample_by_arclength(raw, n_points)  # before any smoothing
+    space = _denoise_space(raw, sigma) if denoise else {"space_window_points": None}
     xy = np.full((recording.frames, n_points, 2), np.nan)
     xy[present] = geometry.resample_by_arclength(raw, n_points)
     length = np.full(recording.frames, np.nan)
@@ -74,12 +80,19 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
     segments, time_gaps = _segments(recording.t, usable)
     if not segments:
         raise InputError(f"{recording.source}: no two consecutive usable frames to fit")
-    flips = geometry.undo_head_tail_swaps(xy, segments)
+    flipped = geometry.head_tail_parity(xy, segments)
+    xy[flipped], rough[flipped] = xy[flipped, ::-1], rough[flipped, ::-1]
+    frame_interval = float(np.median(np.diff(recording.t)))
+    tracker_noise = measure_tracker_noise(rough, segments, frame_interval, sigma)
     keep = np.zeros(recording.frames, dtype=bool)
     for seg in segments:
         keep[seg] = True
     xy[~keep] = np.nan
-    denoising = {"applied": bool(denoise), "noise_fraction_of_length": float(sigma / median)}
+    denoising = {
+        "applied": bool(denoise),
+        "noise_fraction_of_length": float(sigma / median),
+        "tracker_noise": None if tracker_noise is None else tracker_noise.report(),
+    }
     if denoise:
         gain = _noise_gain(recording.points, space["space_window_points"], SPACE_ORDER)
         denoising.update(space, **_denoise_time(xy, segments, sigma * np.sqrt(gain)))
@@ -91,7 +104,7 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
         "missing_frames": int((~recording.valid).sum()),
         "length_outlier_frames": int(odd.sum()),
         "time_gaps": int(time_gaps),
-        "head_tail_flips_corrected": int(flips),
+        "head_tail_flips_corrected": int(flipped.sum()),
         "body_length": {
             "median": median,
             "spread_5_95": [float(100 * x) for x in spread],
@@ -99,7 +112,7 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
         },
         "denoising": denoising,
     }
-    return Prepared(recording.t.copy(), xy, segments, median, report)
+    return Prepared(recording.t.copy(), xy, segments, median, report, tracker_noise)
 
 
 def _require_shapes(recording) -> None:

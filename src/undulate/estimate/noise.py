@@ -1,0 +1,191 @@
+"""Tracker noise that is correlated along the body and between frames: how big it is, read
+from the recording itself, and fresh noise of the same structure for the bias calibration.
+
+Why it matters. A tracker's skeleton errors are rarely independent from point to point:
+they come from the outline of a blob, so neighbouring points move together. Such noise is
+smooth along the body, so differences along the body (and the smoother tuned by them) see
+almost none of it, yet it tilts every segment of the skeleton by an angle ``eta``. A
+solver that moves a body whose tangents are off by ``eta`` mixes the drag coefficients
+towards isotropy (``c_par -> c_par + (c_perp - c_par) <eta^2>``), so a K fit on noisy
+skeletons comes out high, by about ``K <eta^2>`` in relative terms at large K: 0.4% of
+position noise correlated over 5% of the body gives ``<eta^2> ~ 3e-3``, +40% at K = 100.
+
+What can be measured. The body's own shape changes smoothly in time at a tracker's frame
+rate, while tracker noise decorrelates within a few frames. So the noise is read in
+time, not along the body (Gasser, Sroka & Jennen-Steinmetz 1986 use the same idea along
+one axis):
+
+- its correlation between successive frames, ``rho``, from the lag-one correlation of
+  first time differences of high-order differences along the body (which remove the
+  body's shape while keeping the noise's fine scales); for AR(1) noise
+  ``corr(D_t e_t, D_t e_{t+1}) = -(1 - rho) / 2``;
+- the covariance of the segment-angle noise between all pairs of segments, from
+  ``p``-th time differences of the segment angles, divided by the noise gain
+  ``g_p(rho) = sum_jk c_j c_k rho^|j-k|`` of the difference filter ``c`` (binomial with
+  alternating signs); ``p = 5`` removes a 2 Hz swim sampled at 25 fps to 0.2% of the
+  noise variance.
+
+The model assumed (and stated in the report): Gaussian noise, stationary in time, AR(1)
+between frames and with any covariance between segments. Noise that does not decorrelate
+in time (a fixed error of the tracker's shape) cannot be told from the body's shape by any
+method and is not corrected.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Order of the time differences that measure the segment-angle noise.
+TIME_ORDER = 5
+#: Order of the differences along the body that remove the shape before ``rho`` is read.
+BODY_ORDER = 2
+#: Fewest time-difference samples (frames x segments) for a noise model.
+MIN_SAMPLES = 500
+#: Angle noise below this multiple of what point-to-point independent noise explains is
+#: taken as that independent noise alone.
+WHITE_SHARE = 1.5
+#: ``rho`` is kept in [0, RHO_MAX]: closer to 1 the noise is indistinguishable from shape.
+RHO_MAX = 0.95
+
+
+def difference_gain(order: int, rho: float) -> float:
+    """Variance of the ``order``-th difference of unit-variance AR(1) noise with lag-one
+    correlation ``rho``: ``sum_jk c_j c_k rho^|j-k|`` (``binom(2p, p)`` for white noise)."""
+    from scipy.special import comb
+
+    k = np.arange(order + 1)
+    c = (-1.0) ** (order - k) * comb(order, k)
+    return float(c @ rho ** np.abs(k[:, None] - k[None, :]) @ c)
+
+
+def angle_steps(xy: np.ndarray) -> np.ndarray:
+    """Change (rad) of each segment's angle from one frame to the next, ``(frames - 1,
+    points - 1)``, in (-pi, pi]: the first time difference of the segment angles, free of
+    the 2 pi ambiguity of the angles themselves."""
+    d = np.diff(xy, axis=-2)
+    z = d[..., 0] + 1j * d[..., 1]
+    return np.angle(z[1:] * np.conj(z[:-1]))
+
+
+@dataclass
+class TrackerNoise:
+    """A measured noise model: segment-angle noise of covariance ``angle_covariance``
+    ``(segments, segments)`` (rad^2), AR(1) between frames with lag-one correlation ``rho``.
+    """
+
+    rho: float
+    angle_covariance: np.ndarray
+    frame_interval: float  # s
+    samples: int
+    white_sd: float = 0.0  # m, point-to-point independent noise on every coordinate
+
+    @property
+    def angle_sd(self) -> float:
+        """RMS segment-angle noise (rad)."""
+        return float(np.sqrt(np.mean(np.diag(self.angle_covariance))))
+
+    def report(self) -> dict:
+        rho = self.rho
+        time = -self.frame_interval / np.log(rho) if 0 < rho < 1 else 0.0
+        return {
+            "model": "Gaussian segment-angle noise, AR(1) between frames, any covariance "
+            "between segments; measured from time differences",
+            "angle_sd_rad": self.angle_sd,
+            "frame_correlation": float(rho),
+            "correlation_time_s": float(time),
+            "white_sd_m": float(self.white_sd),
+            "samples": int(self.samples),
+        }
+
+    def perturb(self, xy: np.ndarray, segments, rng) -> np.ndarray:
+        """``xy (frames, points, 2)`` with fresh noise of this model: every segment turned
+        by its noise angle (lengths kept), the skeleton re-centred on its centroid, plus
+        white noise of ``white_sd`` on every coordinate; the angle noise runs AR(1)
+        through each slice of ``segments`` and starts afresh in each."""
+        from scipy.signal import lfilter
+
+        values, vectors = np.linalg.eigh(self.angle_covariance)
+        factor = vectors * np.sqrt(np.clip(values, 0.0, None))
+        out = np.array(xy, dtype=float)
+        scale = np.sqrt(1 - self.rho**2)
+        for seg in segments:
+            white = rng.normal(size=(seg.stop - seg.start, len(values))) @ factor.T
+            start = ((1 - scale) * white[0])[None]  # out[0] = white[0]: stationary start
+            eta, _ = lfilter([scale], [1.0, -self.rho], white, axis=0, zi=start)
+            out[seg] = _turn_segments(out[seg], eta)
+            out[seg] += rng.normal(0.0, self.white_sd, size=out[seg].shape)
+        return out
+
+
+def _turn_segments(xy: np.ndarray, eta: np.ndarray) -> np.ndarray:
+    """Skeletons with each segment turned by ``eta (frames, segments)`` about its own
+    direction, rebuilt from the head and moved back to the original centroid."""
+    d = np.diff(xy, axis=1)
+    c, s = np.cos(eta), np.sin(eta)
+    turned = np.stack([c * d[..., 0] - s * d[..., 1], s * d[..., 0] + c * d[..., 1]], -1)
+    points = np.concatenate([xy[:, :1], xy[:, :1] + np.cumsum(turned, axis=1)], axis=1)
+    return points - points.mean(axis=1, keepdims=True) + xy.mean(axis=1, keepdims=True)
+
+
+def frame_correlation(xy: np.ndarray, segments) -> tuple[float, int]:
+    """Lag-one correlation ``rho`` of the noise between frames and the samples used, from
+    ``corr(D_t D_s^q theta)`` at lag one ``= -(1 - rho) / 2`` (AR(1)) for the segment angles
+    ``theta``, ``q = min(BODY_ORDER, segments - 2)`` differences along the body."""
+    q = min(BODY_ORDER, xy.shape[1] - 3)
+    lagged = total = 0.0
+    samples = 0
+    for seg in segments:
+        d = np.diff(angle_steps(xy[seg]), n=q, axis=1)
+        if len(d) < 2:
+            continue
+        lagged += float(np.sum(d[1:] * d[:-1]))
+        total += float(np.sum(d * d))
+        samples += d.size
+    if total <= 0:
+        return 0.0, samples
+    return float(np.clip(1 + 2 * lagged / total, 0.0, RHO_MAX)), samples
+
+
+def _white_angle_covariance(segments: int, white_sd: float, spacing: float) -> np.ndarray:
+    """Segment-angle covariance (rad^2) that point-to-point independent noise of
+    ``white_sd`` (m) leaves on segments of length ``spacing`` (m): the normal components
+    of neighbouring points differ, ``(2, -1)`` times ``(white_sd / spacing)^2``."""
+    k = np.eye(segments) * 2.0 - np.eye(segments, k=1) - np.eye(segments, k=-1)
+    return (white_sd / spacing) ** 2 * k
+
+
+def measure_tracker_noise(xy: np.ndarray, segments, frame_interval: float, white_sd: float):
+    """The :class:`TrackerNoise` of oriented, un-smoothed skeletons ``xy (frames, points,
+    2)`` (m) in ``segments`` of consecutive frames, given the point-to-point independent
+    noise ``white_sd`` (m) measured along the body (:func:`~undulate.estimate.noise_sd`).
+
+    Returns None where the recording is too short or coarse to measure, or where
+    independent noise explains the segment-angle noise (less than 1.5 times its share):
+    then Gaussian noise of ``white_sd`` on every coordinate is the model. Otherwise the
+    angle covariance beyond the white part is kept, together with the white part (see
+    the module docstring for the method)."""
+    if xy.shape[1] < 4:
+        return None
+    rho, _ = frame_correlation(xy, segments)
+    p = TIME_ORDER
+    covariance, samples = 0.0, 0
+    for seg in segments:
+        if seg.stop - seg.start <= p:
+            continue
+        d = np.diff(angle_steps(xy[seg]), n=p - 1, axis=0)
+        covariance = covariance + d.T @ d
+        samples += d.shape[0]
+    if samples * (xy.shape[1] - 1) < MIN_SAMPLES:
+        return None
+    covariance = covariance / samples / difference_gain(p, rho)
+    spacing = float(np.nanmedian(np.linalg.norm(np.diff(xy, axis=1), axis=-1)))
+    white = _white_angle_covariance(len(covariance), white_sd, spacing)
+    if np.trace(covariance) < WHITE_SHARE * np.trace(white):
+        return None
+    values, vectors = np.linalg.eigh(covariance - white)
+    correlated = (vectors * np.clip(values, 0.0, None)) @ vectors.T
+    return TrackerNoise(
+        rho, correlated, float(frame_interval), samples * (xy.shape[1] - 1), float(white_sd)
+    )
