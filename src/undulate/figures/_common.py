@@ -42,6 +42,16 @@ def colormap(name: str):
     return colormaps[name]
 
 
+def time_key(fig, ax, upper=1.0, label="snapshot time (cycles)", cmap="viridis", **kwargs):
+    """Colour bar keying snapshot colours (``cmap`` over 0 to ``upper``) to time; ``ax``
+    may be one axes or several (the bar then spans them)."""
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    key = ScalarMappable(Normalize(0.0, upper), colormap(cmap))
+    return fig.colorbar(key, ax=ax, label=label, **kwargs)
+
+
 def new_figure(figsize=None):
     """A new matplotlib ``Figure`` without pyplot (see :func:`subplots`)."""
     from matplotlib.figure import Figure

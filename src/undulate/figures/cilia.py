@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..hydro.pump import beat_angle, cilia_carpet, cilium_shapes
-from ._common import colormap, save_figure, save_table, subplots
+from ._common import colormap, save_figure, save_table, subplots, time_key
 
 TITLE = "Cilia above a wall: the asymmetric beat and the flow it pumps"
 
@@ -38,10 +38,7 @@ def make(out_dir, phases: int = 30) -> dict:
     ax_beat.set_xlabel("x (µm)")
     ax_beat.set_ylabel("height above the wall (µm)")
     ax_beat.set_title("(A) the beat, asymmetry 0.6", fontsize=10)
-    from matplotlib.cm import ScalarMappable
-    from matplotlib.colors import Normalize
-
-    fig.colorbar(ScalarMappable(Normalize(0, 1), cmap), ax=ax_beat, label="phase (periods)")
+    time_key(fig, ax_beat, label="phase (periods)", cmap="twilight")
     rows = []
     asymmetries = np.array([0.0, 0.3, 0.6, 0.9])
     rates = []

@@ -57,15 +57,18 @@ def make(out_dir, grid: int = 9) -> dict:
     )
     weights = np.linspace(0.5, 4.0, grid)
     adaptations = np.linspace(0.0, 4.0, grid)
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+
     region = nematode_region(weights, adaptations)
     mesh = axes[1, 1].pcolormesh(
         weights,
         adaptations,
         region.astype(float),
-        cmap="Greys",
-        vmin=0,
-        vmax=1.25,
+        cmap=ListedColormap(["white", "0.25"]),
+        norm=BoundaryNorm([-0.5, 0.5, 1.5], 2),
         shading="nearest",
+        edgecolors="0.85",
+        linewidth=0.3,
     )
     axes[1, 1].set_xlabel("inhibition weight w")
     axes[1, 1].set_ylabel("adaptation gain beta")

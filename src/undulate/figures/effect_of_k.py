@@ -11,7 +11,7 @@ import numpy as np
 from ..analysis import simulate_gait
 from ..gaits import travelling_wave
 from ..media import ResistiveMedium
-from ._common import colormap, save_figure, save_table, subplots
+from ._common import colormap, save_figure, save_table, subplots, time_key
 
 TITLE = "Effect of the drag ratio K on a travelling wave"
 K_VALUES = (0.5, 1.0, 4.0)
@@ -25,7 +25,8 @@ def make(out_dir, cycles: float = 3.0) -> dict:
         ds, summary = simulate_gait(gait, ResistiveMedium.from_K(K), cycles, 120)
         lab = ds["lab_points"].values
         for i in np.linspace(0, 0.85 * (lab.shape[0] - 1), 6).astype(int):
-            ax.plot(lab[i, :, 0], lab[i, :, 1], color=colormap("viridis")(i / lab.shape[0]), lw=1.5)
+            colour = colormap("viridis")(i / (lab.shape[0] - 1))
+            ax.plot(lab[i, :, 0], lab[i, :, 1], color=colour, lw=1.5)
             ax.plot(lab[i, 0, 0], lab[i, 0, 1], "o", ms=3, color="k")
         c = ds["centroid"].values
         ax.plot(c[:, 0], c[:, 1], "r-", lw=1, label="centroid path")
@@ -39,6 +40,7 @@ def make(out_dir, cycles: float = 3.0) -> dict:
         "wave runs head (dot) to tail", xy=(0.02, 0.85), xycoords="axes fraction", fontsize=8
     )
     axes[-1].set_xlabel("x / L")
+    time_key(fig, list(axes), upper=cycles, label="snapshot time (periods)", shrink=0.6)
     axes[0].legend(loc="upper right", fontsize=8)
     paths = save_figure(fig, out_dir, "effect_of_k")
     paths.append(

@@ -73,7 +73,16 @@ def make(out_dir, slenderness=(0.002, 0.005, 0.01, 0.02), waves=(0.5, 1.0, 1.5, 
         for i in range(len(a)):
             for j in range(len(n)):
                 label = f"{100 * err[i, j]:+.0f}"
-                ax.text(j + 0.5, i + 0.5, label, ha="center", va="center", fontsize=8)
+                dark = abs(err[i, j]) > 0.6 * limit  # white text on the deep colours
+                ax.text(
+                    j + 0.5,
+                    i + 0.5,
+                    label,
+                    ha="center",
+                    va="center",
+                    fontsize=8,
+                    color="white" if dark else "black",
+                )
                 rows.append([key, a[i], n[j], result["sbt"][i, j], err[i, j]])
         ax.set_xticks(np.arange(len(n)) + 0.5, [f"{v:g}" for v in n])
         ax.set_yticks(np.arange(len(a)) + 0.5, [f"{v:g}" for v in a])

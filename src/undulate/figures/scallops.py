@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import classic
-from ._common import colormap, save_figure, save_table, subplots
+from ._common import colormap, save_figure, save_table, subplots, time_key
 
 TITLE = "Scallop theorem and the rotating scallop"
 K_VALUES = (0.5, 2.0, 100.0)
@@ -50,7 +50,7 @@ def make(out_dir, cycles: int = 200, frames_per_cycle: int = 100) -> dict:
     ax.set_ylabel("y (arm lengths)")
     ax.set_title("(B) rotating scallop, arms 1 : 0.6, K = 2 (first cycle)", fontsize=10)
     ax.legend(fontsize=8)
-    _time_key(fig, ax)
+    time_key(fig, ax, shrink=0.8)
 
     ax = axes[2]
     centre, radius = np.asarray(summary["com_disc_centre"]), summary["com_disc_radius"]
@@ -113,12 +113,3 @@ def make(out_dir, cycles: int = 200, frames_per_cycle: int = 100) -> dict:
         "rotation_per_cycle": summary["rotation_per_cycle"],
         "equal_arms_rotation_per_cycle": equal_summary["rotation_per_cycle"],
     }
-
-
-def _time_key(fig, ax) -> None:
-    """Colour bar for the snapshot colours of panel B (time within the first cycle)."""
-    from matplotlib.cm import ScalarMappable
-    from matplotlib.colors import Normalize
-
-    key = ScalarMappable(Normalize(0.0, 1.0), colormap("viridis"))
-    fig.colorbar(key, ax=ax, label="snapshot time (cycles)", shrink=0.8)
