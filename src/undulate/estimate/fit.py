@@ -31,7 +31,7 @@ from .. import geometry
 from ..errors import ParameterError
 from ..solver import DragRatioFamily, integrate_poses
 from ..solver.core import checked_shapes
-from .preprocess import Prepared, prepare
+from .preprocess import Prepared, matched_noise, prepare
 
 
 @dataclass
@@ -292,12 +292,13 @@ def _window_bootstrap(fit: _Fit, replicates: int, rng) -> tuple[np.ndarray, np.n
     return best, edge & (best >= fit.log_grid[-1])
 
 
-def _pseudo_recording(recording, prep: Prepared, problem: _Problem, poses, sigma: float, rng):
+def _pseudo_recording(recording, prep: Prepared, problem: _Problem, poses, noise, rng):
     """A parametric-bootstrap recording: the denoised shapes moved as the solver's
     ``poses`` (all fine frames, at the estimate) from each segment's observed start,
     sampled at the recorded frames, plus fresh tracker noise: of the measured model
-    (``prep.noise``, correlated along the body and between frames) where there is one,
-    else Gaussian noise of ``sigma`` (m) on every coordinate."""
+    ``noise`` (a :class:`~undulate.estimate.noise.TrackerNoise`, correlated along the body
+    and between frames) or, given a number, Gaussian noise of that sd (m) on every
+    coordinate."""
     from ..io import Recording
 
     xy = np.full(prep.xy.shape, np.nan)
@@ -305,10 +306,10 @@ def _pseudo_recording(recording, prep: Prepared, problem: _Problem, poses, sigma
         problem.segments, problem.frame_index, problem.observed_poses, problem.bodies, strict=True
     ):
         xy[seg] = geometry.apply_poses(_predicted_poses(poses, index, obs[0]), body)
-    if prep.noise is not None:
-        xy = prep.noise.perturb(xy, problem.segments, rng)
+    if isinstance(noise, float):
+        xy += rng.normal(0.0, noise, size=xy.shape)
     else:
-        xy += rng.normal(0.0, sigma, size=xy.shape)
+        xy = noise.perturb(xy, problem.segments, rng)
     return Recording(prep.t, xy, source=f"{recording.source} (parametric replicate)")
 
 
@@ -361,9 +362,10 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
         return _NoiseCalibration()
     lo, hi = fit.K_grid[0], fit.K_grid[-1]
     local = np.geomspace(max(lo, K_hat / 2), min(hi, max(K_hat * 8, K_hat + 1)), 31)
+    noise = float(sigma) if prep.noise is None else matched_noise(prep, rng)
     fits = []
     for _ in range(replicates):
-        pseudo = _pseudo_recording(recording, prep, fit.problem, poses, sigma, rng)
+        pseudo = _pseudo_recording(recording, prep, fit.problem, poses, noise, rng)
         replica = prepare(pseudo, n_points=settings["n_points"], denoise=True)
         fits.append(
             _fit(replica, local, settings["window"], settings["substeps"], settings["refine"])

@@ -33,7 +33,7 @@ method and is not corrected.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -71,62 +71,57 @@ def angle_steps(xy: np.ndarray) -> np.ndarray:
 
 @dataclass
 class TrackerNoise:
-    """A measured noise model: segment-angle noise of covariance ``angle_covariance``
-    ``(segments, segments)`` (rad^2), AR(1) between frames with lag-one correlation ``rho``.
-    """
+    """A measured noise model: Gaussian position noise, the same on x and y, of covariance
+    ``position_covariance`` ``(points, points)`` (m^2) between the skeleton's points and
+    AR(1) between frames with lag-one correlation ``rho``, plus ``white_sd`` (m) of
+    independent noise on every coordinate; ``angle_variance`` (rad^2) is the mean
+    segment-angle noise variance measured on the recording."""
 
     rho: float
-    angle_covariance: np.ndarray
+    position_covariance: np.ndarray
+    angle_variance: float
     frame_interval: float  # s
     samples: int
-    white_sd: float = 0.0  # m, point-to-point independent noise on every coordinate
-
-    @property
-    def angle_sd(self) -> float:
-        """RMS segment-angle noise (rad)."""
-        return float(np.sqrt(np.mean(np.diag(self.angle_covariance))))
+    white_sd: float = 0.0
+    processed_angle_variance: float | None = None  # rad^2, after smoothing along the body
 
     def report(self) -> dict:
         rho = self.rho
         time = -self.frame_interval / np.log(rho) if 0 < rho < 1 else 0.0
         return {
-            "model": "Gaussian segment-angle noise, AR(1) between frames, any covariance "
-            "between segments; measured from time differences",
-            "angle_sd_rad": self.angle_sd,
+            "model": "Gaussian position noise correlated between points (any covariance) "
+            "and AR(1) between frames, measured from time differences of segment angles",
+            "angle_sd_rad": float(np.sqrt(self.angle_variance)),
+            "position_sd_m": float(np.sqrt(np.mean(np.diag(self.position_covariance)))),
             "frame_correlation": float(rho),
             "correlation_time_s": float(time),
             "white_sd_m": float(self.white_sd),
+            "processed_angle_sd_rad": None
+            if self.processed_angle_variance is None
+            else float(np.sqrt(self.processed_angle_variance)),
             "samples": int(self.samples),
         }
 
     def perturb(self, xy: np.ndarray, segments, rng) -> np.ndarray:
-        """``xy (frames, points, 2)`` with fresh noise of this model: every segment turned
-        by its noise angle (lengths kept), the skeleton re-centred on its centroid, plus
-        white noise of ``white_sd`` on every coordinate; the angle noise runs AR(1)
-        through each slice of ``segments`` and starts afresh in each."""
+        """``xy (frames, points, 2)`` plus fresh noise of this model, AR(1) through each
+        slice of ``segments`` (starting afresh, stationary, in each)."""
         from scipy.signal import lfilter
 
-        values, vectors = np.linalg.eigh(self.angle_covariance)
+        values, vectors = np.linalg.eigh(self.position_covariance)
         factor = vectors * np.sqrt(np.clip(values, 0.0, None))
         out = np.array(xy, dtype=float)
         scale = np.sqrt(1 - self.rho**2)
         for seg in segments:
-            white = rng.normal(size=(seg.stop - seg.start, len(values))) @ factor.T
+            frames = seg.stop - seg.start
+            white = np.einsum("ij,fjd->fid", factor, rng.normal(size=(frames, len(values), 2)))
             start = ((1 - scale) * white[0])[None]  # out[0] = white[0]: stationary start
-            eta, _ = lfilter([scale], [1.0, -self.rho], white, axis=0, zi=start)
-            out[seg] = _turn_segments(out[seg], eta)
-            out[seg] += rng.normal(0.0, self.white_sd, size=out[seg].shape)
+            noise, _ = lfilter([scale], [1.0, -self.rho], white, axis=0, zi=start)
+            out[seg] += noise + rng.normal(0.0, self.white_sd, size=noise.shape)
         return out
 
-
-def _turn_segments(xy: np.ndarray, eta: np.ndarray) -> np.ndarray:
-    """Skeletons with each segment turned by ``eta (frames, segments)`` about its own
-    direction, rebuilt from the head and moved back to the original centroid."""
-    d = np.diff(xy, axis=1)
-    c, s = np.cos(eta), np.sin(eta)
-    turned = np.stack([c * d[..., 0] - s * d[..., 1], s * d[..., 0] + c * d[..., 1]], -1)
-    points = np.concatenate([xy[:, :1], xy[:, :1] + np.cumsum(turned, axis=1)], axis=1)
-    return points - points.mean(axis=1, keepdims=True) + xy.mean(axis=1, keepdims=True)
+    def scaled(self, factor: float) -> TrackerNoise:
+        """The same model with ``factor`` times the correlated position variance."""
+        return replace(self, position_covariance=self.position_covariance * float(factor))
 
 
 def frame_correlation(xy: np.ndarray, segments) -> tuple[float, int]:
@@ -156,16 +151,15 @@ def _white_angle_covariance(segments: int, white_sd: float, spacing: float) -> n
     return (white_sd / spacing) ** 2 * k
 
 
-def measure_tracker_noise(xy: np.ndarray, segments, frame_interval: float, white_sd: float):
-    """The :class:`TrackerNoise` of oriented, un-smoothed skeletons ``xy (frames, points,
-    2)`` (m) in ``segments`` of consecutive frames, given the point-to-point independent
-    noise ``white_sd`` (m) measured along the body (:func:`~undulate.estimate.noise_sd`).
+def angle_noise_variance(xy: np.ndarray, segments) -> float | None:
+    """Mean segment-angle noise variance (rad^2) of skeletons ``xy``, measured in time."""
+    measured = _angle_noise(xy, segments)
+    return None if measured is None else float(np.mean(np.diag(measured[1])))
 
-    Returns None where the recording is too short or coarse to measure, or where
-    independent noise explains the segment-angle noise (less than 1.5 times its share):
-    then Gaussian noise of ``white_sd`` on every coordinate is the model. Otherwise the
-    angle covariance beyond the white part is kept, together with the white part (see
-    the module docstring for the method)."""
+
+def _angle_noise(xy: np.ndarray, segments):
+    """``(rho, covariance (segments, segments) rad^2, samples)`` of the segment-angle noise
+    of skeletons ``xy``, or None with too few samples (see the module docstring)."""
     if xy.shape[1] < 4:
         return None
     rho, _ = frame_correlation(xy, segments)
@@ -179,13 +173,38 @@ def measure_tracker_noise(xy: np.ndarray, segments, frame_interval: float, white
         samples += d.shape[0]
     if samples * (xy.shape[1] - 1) < MIN_SAMPLES:
         return None
-    covariance = covariance / samples / difference_gain(p, rho)
+    return rho, covariance / samples / difference_gain(p, rho), samples * (xy.shape[1] - 1)
+
+
+def measure_tracker_noise(xy: np.ndarray, segments, frame_interval: float, white_sd: float):
+    """The :class:`TrackerNoise` of oriented, un-smoothed skeletons ``xy (frames, points,
+    2)`` (m) in ``segments`` of consecutive frames, given the point-to-point independent
+    noise ``white_sd`` (m) measured along the body (:func:`~undulate.estimate.noise_sd`).
+
+    Returns None where the recording is too short or coarse to measure, or where
+    independent noise explains the segment-angle noise (less than WHITE_SHARE times its
+    share): then Gaussian noise of ``white_sd`` on every coordinate is the model.
+    Otherwise the angle noise beyond the white part is carried back to the points: with
+    ``eta = D e_n / h`` (``D`` the difference between neighbouring points, ``h`` the
+    spacing, ``e_n`` the normal displacement), ``C = h^2 D^+ Sigma_eta D^+T``, the
+    minimum-norm solution (no noise that translates the whole skeleton)."""
+    measured = _angle_noise(xy, segments)
+    if measured is None:
+        return None
+    rho, covariance, samples = measured
     spacing = float(np.nanmedian(np.linalg.norm(np.diff(xy, axis=1), axis=-1)))
     white = _white_angle_covariance(len(covariance), white_sd, spacing)
     if np.trace(covariance) < WHITE_SHARE * np.trace(white):
         return None
-    values, vectors = np.linalg.eigh(covariance - white)
-    correlated = (vectors * np.clip(values, 0.0, None)) @ vectors.T
+    difference = np.linalg.pinv(np.diff(np.eye(xy.shape[1]), axis=0))
+    position = spacing**2 * difference @ (covariance - white) @ difference.T
+    values, vectors = np.linalg.eigh(position)
+    position = (vectors * np.clip(values, 0.0, None)) @ vectors.T
     return TrackerNoise(
-        rho, correlated, float(frame_interval), samples * (xy.shape[1] - 1), float(white_sd)
+        rho,
+        position,
+        float(np.mean(np.diag(covariance))),
+        float(frame_interval),
+        samples,
+        float(white_sd),
     )

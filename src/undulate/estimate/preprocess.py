@@ -22,7 +22,7 @@ import numpy as np
 from .. import geometry
 from ..errors import InputError
 from ..io.recording import runs
-from .noise import TrackerNoise, measure_tracker_noise
+from .noise import TrackerNoise, angle_noise_variance, measure_tracker_noise
 
 #: Body lengths outside this fraction of the median are set aside.
 LENGTH_TOLERANCE = 0.25
@@ -88,6 +88,9 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
     for seg in segments:
         keep[seg] = True
     xy[~keep] = np.nan
+    if tracker_noise is not None and denoise:
+        # what is left of the noise after smoothing along the body: what the fit feels
+        tracker_noise.processed_angle_variance = angle_noise_variance(xy, segments)
     denoising = {
         "applied": bool(denoise),
         "noise_fraction_of_length": float(sigma / median),
@@ -256,3 +259,31 @@ def _denoise_time(xy: np.ndarray, segments, sigma: float) -> dict:
         "time_polyorder": TIME_ORDER,
         "time_smoothed_frames": int(smoothed),
     }
+
+
+def matched_noise(prep: Prepared, rng) -> TrackerNoise | None:
+    """``prep.noise`` rescaled so that, smoothed along the body as the recording was, it
+    leaves the segment-angle noise measured on the recording after that smoothing: one
+    step of indirect inference (Gourieroux, Monfort & Renault 1993) on the quantity that
+    biases K. Needed because the measurement reads every angle noise as normal
+    displacement, while tangential noise, moving points along a curved body, shows as
+    angle noise too; drawing it again as position noise would count it twice, and it is
+    spread over finer scales, which the smoothing removes. The synthetic angle noise is
+    known exactly here: the difference between the skeletons with and without it."""
+    noise = prep.noise
+    if noise is None or not noise.processed_angle_variance:
+        return noise
+    window = prep.report["denoising"].get("space_window_points")
+    present = np.isfinite(prep.xy).all(axis=(1, 2))
+    base = prep.xy[present]
+    noisy = noise.perturb(prep.xy, prep.segments, rng)[present]
+
+    def angles(xy):
+        even = geometry.resample_by_arclength(xy, xy.shape[1])
+        if window is not None:
+            even = _smooth(even, 1, window, SPACE_ORDER)
+        d = np.diff(even, axis=1)
+        return d[..., 0] + 1j * d[..., 1]
+
+    added = float(np.mean(np.angle(angles(noisy) * np.conj(angles(base))) ** 2))
+    return noise.scaled(noise.processed_angle_variance / added) if added > 0 else noise
