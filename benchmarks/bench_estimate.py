@@ -59,6 +59,7 @@ def summarise(results, name, K) -> dict:
         "repeats": len(mine),
         "median_bias": float(np.nanmedian(rel)) if np.isfinite(rel).any() else None,
         "mean_bias": float(np.nanmean(rel)) if np.isfinite(rel).any() else None,
+        "sd_relative_error": float(np.nanstd(rel, ddof=1)) if np.isfinite(rel).sum() > 1 else None,
         "ci95_coverage": float(np.mean((lo <= K) & (K <= hi))),
         "median_ci95_relative_width": float(np.median((np.minimum(hi, 1e9) - lo) / K)),
         "lower_bound_only": int(bound.sum()),

@@ -112,6 +112,13 @@ ESTIMATE_UNITS = {
     "denoising.time_window_frames": "1",
     "denoising.time_polyorder": "1",
     "denoising.time_smoothed_frames": "1",
+    "denoising.tracker_noise.angle_sd_rad": "rad",
+    "denoising.tracker_noise.position_sd_m": "m",
+    "denoising.tracker_noise.frame_correlation": "1",
+    "denoising.tracker_noise.correlation_time_s": "s",
+    "denoising.tracker_noise.white_sd_m": "m",
+    "denoising.tracker_noise.processed_angle_sd_rad": "rad",
+    "denoising.tracker_noise.samples": "1",
     **{
         f"preprocessing.{key}": "1"
         for key in (
@@ -132,6 +139,8 @@ ESTIMATE_UNITS = {
             "bias_correction.anisotropy_factor",
             "bias_correction.anisotropy_factor_se",
             "bias_correction.replicates_off_top",
+            "bias_correction.replicate_sd_anisotropy",
+            "bias_correction.dispersion",
             "bias_correction.replicate_sd_log_K",
         )
     },

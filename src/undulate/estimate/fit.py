@@ -31,7 +31,7 @@ from .. import geometry
 from ..errors import ParameterError
 from ..solver import DragRatioFamily, integrate_poses
 from ..solver.core import checked_shapes
-from .preprocess import Prepared, matched_noise, prepare
+from .preprocess import Prepared, evenly_spread, matched_noise, prepare
 
 
 @dataclass
@@ -137,6 +137,10 @@ def _build(prep: Prepared, window: float, substeps: int, refine: int) -> _Proble
     )
 
 
+#: Calibration replicates simulate at most this many frames (whole segments, evenly
+#: spread): the noise factor does not depend on the length, and the replicates' spread is
+#: scaled back to the whole recording by the square root of the window counts.
+REPLICATE_FRAMES = 3000
 #: Fewest points a coarse copy of the skeletons may have for the resolution check.
 COARSEST_CHECK_POINTS = 7
 #: Assumed order of the error of K in the skeleton spacing (cubic-spline shapes).
@@ -292,24 +296,25 @@ def _window_bootstrap(fit: _Fit, replicates: int, rng) -> tuple[np.ndarray, np.n
     return best, edge & (best >= fit.log_grid[-1])
 
 
-def _pseudo_recording(recording, prep: Prepared, problem: _Problem, poses, noise, rng):
+def _pseudo_recording(recording, prep: Prepared, problem: _Problem, poses, noise, rng, chosen):
     """A parametric-bootstrap recording: the denoised shapes moved as the solver's
     ``poses`` (all fine frames, at the estimate) from each segment's observed start,
     sampled at the recorded frames, plus fresh tracker noise: of the measured model
     ``noise`` (a :class:`~undulate.estimate.noise.TrackerNoise`, correlated along the body
     and between frames) or, given a number, Gaussian noise of that sd (m) on every
-    coordinate."""
+    coordinate. Only the segments numbered in ``chosen`` are filled (NaN elsewhere)."""
     from ..io import Recording
 
     xy = np.full(prep.xy.shape, np.nan)
-    for seg, index, obs, body in zip(
-        problem.segments, problem.frame_index, problem.observed_poses, problem.bodies, strict=True
-    ):
-        xy[seg] = geometry.apply_poses(_predicted_poses(poses, index, obs[0]), body)
+    for i in chosen:
+        index, start = problem.frame_index[i], problem.observed_poses[i][0]
+        xy[problem.segments[i]] = geometry.apply_poses(
+            _predicted_poses(poses, index, start), problem.bodies[i]
+        )
     if isinstance(noise, float):
         xy += rng.normal(0.0, noise, size=xy.shape)
     else:
-        xy = noise.perturb(xy, problem.segments, rng)
+        xy = noise.perturb(xy, [problem.segments[i] for i in chosen], rng)
     return Recording(prep.t, xy, source=f"{recording.source} (parametric replicate)")
 
 
@@ -317,7 +322,8 @@ def anisotropy(K):
     """Drag anisotropy ``a = (K - 1) / (K + 1) = (c_perp - c_par) / (c_perp + c_par)``,
     in (-1, 1); K = 1 (isotropic drag) is a = 0 and K -> infinity is a -> 1."""
     K = np.asarray(K, dtype=float)
-    return np.where(np.isinf(K), 1.0, (K - 1) / (K + 1))
+    finite = np.where(np.isinf(K), 0.0, K)
+    return np.where(np.isinf(K), 1.0, (finite - 1) / (finite + 1))
 
 
 def drag_ratio(a):
@@ -332,21 +338,40 @@ class _NoiseCalibration:
     """How tracker noise inflates the fitted anisotropy, from parametric replicates at the
     estimate: ``a_fit = factor a_true`` (noise that tilts the skeleton's segments mixes the
     drag towards isotropy in the model, so the fit answers with a larger anisotropy; see
-    :mod:`~undulate.estimate.noise`), and the replicates' spread of log K."""
+    :mod:`~undulate.estimate.noise`); the replicates' spread of log K and of the
+    anisotropy; and the dispersion: the recording's mean window misfit over the
+    replicates' (above 1 where the model fits the recording worse than its own noise
+    explains)."""
 
     factor: float = 1.0
     factor_se: float = 0.0
     spread_log_K: float = 0.0
+    spread_anisotropy: float = 0.0
+    dispersion: float = 1.0
     replicates: int = 0
     top_edge: int = 0
 
-    def correct(self, a, side: int = 0):
-        """True anisotropy for fitted ``a``; ``side`` -1 / +1 gives the low / high end of
-        its 95% range (over the factor's own 95% interval)."""
-        if side == 0:
-            return a / self.factor
-        ends = [a / max(self.factor + k * 1.96 * self.factor_se, 1e-12) for k in (-1, 1)]
-        return min(ends) if side < 0 else max(ends)
+    def correct(self, a: float) -> float:
+        """True anisotropy for a fitted one: ``a / factor``."""
+        return a / self.factor
+
+    def interval(self, a_fit: float, K_fit: float, widen_log_K: float = 0.0):
+        """95% range ``(lo, hi)`` of the true anisotropy: the replicates' spread times
+        Student's t (their count - 1 degrees of freedom) and the square root of the
+        dispersion where it exceeds 1 (quasi-likelihood scaling, McCullagh & Nelder 1989,
+        sec. 9.2), the resolution uncertainty ``widen_log_K`` carried to the anisotropy
+        (``da / dlog K = 2 K / (K + 1)^2``) and the factor's own 95% error, in quadrature,
+        about ``a_fit / factor``."""
+        from scipy.stats import t
+
+        scale = t.ppf(0.975, self.replicates - 1) * np.sqrt(max(1.0, self.dispersion))
+        half = np.sqrt(
+            (scale * self.spread_anisotropy) ** 2
+            + (widen_log_K * 2 * K_fit / (K_fit + 1) ** 2) ** 2
+            + (1.96 * self.factor_se * a_fit / self.factor) ** 2
+        )
+        centre = self.correct(a_fit)
+        return centre - half / self.factor, centre + half / self.factor
 
 
 def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
@@ -362,10 +387,14 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
         return _NoiseCalibration()
     lo, hi = fit.K_grid[0], fit.K_grid[-1]
     local = np.geomspace(max(lo, K_hat / 2), min(hi, max(K_hat * 8, K_hat + 1)), 31)
-    noise = float(sigma) if prep.noise is None else matched_noise(prep, rng)
+    segments = fit.problem.segments
+    kept = {s.start for s in evenly_spread(segments, REPLICATE_FRAMES)}
+    chosen = [i for i, s in enumerate(segments) if s.start in kept]
+    subset = [segments[i] for i in chosen]
+    noise = float(sigma) if prep.noise is None else matched_noise(prep, rng, subset)
     fits = []
     for _ in range(replicates):
-        pseudo = _pseudo_recording(recording, prep, fit.problem, poses, noise, rng)
+        pseudo = _pseudo_recording(recording, prep, fit.problem, poses, noise, rng, chosen)
         replica = prepare(pseudo, n_points=settings["n_points"], denoise=True)
         fits.append(
             _fit(replica, local, settings["window"], settings["substeps"], settings["refine"])
@@ -374,13 +403,17 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
     top = np.array([f.on_edge and f.log_best >= np.log(local[-1]) for f in fits])
     a_rep = np.where(top, 1.0, anisotropy(np.exp(logs)))
     a_hat = float(anisotropy(K_hat))
-    if abs(a_hat) < 1e-9:
-        return _NoiseCalibration(1.0, 0.0, float(logs.std(ddof=1)), replicates, int(top.sum()))
-    ratios = a_rep / a_hat
+    misfits = [f.errors.sum(axis=0).min() / len(f.problem.observed) for f in fits]
+    recorded = fit.errors.sum(axis=0).min() / len(fit.problem.observed)
+    # replicates of a subset of the windows spread wider by sqrt(all / used)
+    thinning = np.sqrt(np.mean([len(f.problem.observed) for f in fits]) / len(fit.problem.observed))
+    ratios = a_rep / a_hat if abs(a_hat) > 1e-9 else np.ones(replicates)
     return _NoiseCalibration(
         factor=float(ratios.mean()),
         factor_se=float(ratios.std(ddof=1) / np.sqrt(replicates)),
-        spread_log_K=float(logs[~top].std(ddof=1)) if (~top).sum() > 1 else 0.0,
+        spread_log_K=float(thinning * logs[~top].std(ddof=1)) if (~top).sum() > 1 else 0.0,
+        spread_anisotropy=float(thinning * a_rep.std(ddof=1)),
+        dispersion=float(recorded / np.mean(misfits)) if np.mean(misfits) > 0 else 1.0,
         replicates=replicates,
         top_edge=int(top.sum()),
     )
@@ -465,10 +498,14 @@ def estimate_k(
         shift = resolution["correction_log_K"] or 0.0
         widen = resolution.get("interval_widening_log_K", 0.0)
         log_fit = fit.log_best - shift
-        log_lo, log_hi = _fit_interval(boot_log - shift, log_fit, calibration.spread_log_K, widen)
-        a_true = calibration.correct(float(anisotropy(np.exp(log_fit))))
-        K_lo = float(drag_ratio(calibration.correct(float(anisotropy(np.exp(log_lo))), -1)))
-        K_hi = float(drag_ratio(calibration.correct(float(anisotropy(np.exp(log_hi))), +1)))
+        a_fit = float(anisotropy(np.exp(log_fit)))
+        if calibration.replicates >= 2:
+            a_lo, a_hi = calibration.interval(a_fit, float(np.exp(log_fit)), widen)
+        else:  # no noise model to simulate: the window bootstrap
+            log_lo, log_hi = _fit_interval(boot_log - shift, log_fit, widen)
+            a_lo, a_hi = (float(anisotropy(np.exp(x))) for x in (log_lo, log_hi))
+        a_true = calibration.correct(a_fit)
+        K_lo, K_hi = float(drag_ratio(a_lo)), float(drag_ratio(a_hi))
         boot_K = drag_ratio(calibration.correct(anisotropy(np.exp(boot_log - shift))))
         warnings.extend(_resolution_warnings(resolution))
         if a_true >= 1:
@@ -498,6 +535,8 @@ def estimate_k(
         "anisotropy_factor": calibration.factor,
         "anisotropy_factor_se": calibration.factor_se,
         "replicate_sd_log_K": calibration.spread_log_K,
+        "replicate_sd_anisotropy": calibration.spread_anisotropy,
+        "dispersion": calibration.dispersion,
         "replicates_off_top": calibration.top_edge,
         "method": "parametric bootstrap of denoising + fit at the estimate, with noise of "
         "the measured tracker-noise model; the fitted anisotropy (K - 1) / (K + 1) is "
@@ -564,13 +603,13 @@ def _resolution_warnings(resolution: dict) -> list[str]:
     ]
 
 
-def _fit_interval(boot_log, log_fit, spread, widen=0.0):
-    """95% interval of the fitted log K (before the noise correction): window-bootstrap
-    percentiles about ``log_fit``, each side at least the parametric replicates' 1.96 sd,
-    widened by ``widen`` (log K, the resolution uncertainty) in quadrature."""
+def _fit_interval(boot_log, log_fit, widen=0.0):
+    """95% interval of the fitted log K without a noise model (clean recordings): the
+    window-bootstrap percentiles about ``log_fit``, widened by ``widen`` (log K, the
+    resolution uncertainty) in quadrature."""
     lo_q, hi_q = np.percentile(boot_log, [2.5, 97.5])
-    below = np.hypot(max(log_fit - lo_q, 1.96 * spread), widen)
-    above = np.hypot(max(hi_q - log_fit, 1.96 * spread), widen)
+    below = np.hypot(log_fit - lo_q, widen)
+    above = np.hypot(hi_q - log_fit, widen)
     return log_fit - below, log_fit + above
 
 

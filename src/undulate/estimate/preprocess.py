@@ -28,6 +28,9 @@ from .noise import TrackerNoise, angle_noise_variance, measure_tracker_noise
 LENGTH_TOLERANCE = 0.25
 #: A time step longer than this multiple of the median step is a gap.
 GAP_FACTOR = 2.5
+#: Windows are chosen on at most this many frames (evenly spread over the recording): a
+#: window is one number, and longer recordings only make its choice slower.
+SCORING_FRAMES = 3000
 #: Savitzky-Golay polynomial orders along the body and in time.
 SPACE_ORDER = 3
 TIME_ORDER = 2
@@ -144,6 +147,7 @@ def _segments(t: np.ndarray, usable: np.ndarray) -> tuple[list, int]:
 # --- denoising --------------------------------------------------------------------------
 
 
+@lru_cache(maxsize=4096)
 def _savgol_trace(length: int, window: int, order: int) -> float:
     """Trace of the Savitzky-Golay smoother matrix (scipy ``mode="interp"``) on ``length``
     samples: the central weight for interior samples, the polynomial-fit leverages of the
@@ -227,12 +231,21 @@ def _cp_window(blocks, axis: int, order: int, candidates, sigma: float) -> int |
     return best
 
 
+def evenly_spread(segments, max_frames: int) -> list:
+    """Every k-th of ``segments`` (slices), k the smallest step that keeps their frames
+    within ``max_frames`` (all of them when they already are)."""
+    total = sum(s.stop - s.start for s in segments)
+    step = max(1, int(np.ceil(total / max_frames)))
+    return list(segments[::step])
+
+
 def _denoise_space(raw: np.ndarray, sigma: float) -> dict:
     """Smooth the recorded skeletons ``(frames, points, 2)`` along the body, in place,
     before resampling (the tracker's noise is still independent between points there)."""
     n = raw.shape[1]
     windows = list(range(SPACE_ORDER + 3 - SPACE_ORDER % 2, n // 2 + 1, 2))
-    w_space = _cp_window([raw], 1, SPACE_ORDER, windows, sigma) if n >= 9 else None
+    scored = raw[:: max(1, len(raw) // SCORING_FRAMES)]
+    w_space = _cp_window([scored], 1, SPACE_ORDER, windows, sigma) if n >= 9 else None
     if w_space is not None:
         raw[:] = _smooth(raw, 1, w_space, SPACE_ORDER)
     return {"space_window_points": w_space, "space_polyorder": SPACE_ORDER}
@@ -244,7 +257,8 @@ def _denoise_time(xy: np.ndarray, segments, sigma: float) -> dict:
     lengths = np.array([s.stop - s.start for s in segments])
     widest = int(min(41, np.median(lengths)))
     widest -= 1 - widest % 2
-    blocks = [xy[s] for s in segments if s.stop - s.start >= widest]
+    long_enough = [s for s in segments if s.stop - s.start >= widest]
+    blocks = [xy[s] for s in evenly_spread(long_enough, SCORING_FRAMES)]
     windows = list(range(TIME_ORDER + 3 - TIME_ORDER % 2, widest + 1, 2))
     w_time = _cp_window(blocks, 0, TIME_ORDER, windows, sigma) if blocks else None
     smoothed = 0
@@ -261,7 +275,7 @@ def _denoise_time(xy: np.ndarray, segments, sigma: float) -> dict:
     }
 
 
-def matched_noise(prep: Prepared, rng) -> TrackerNoise | None:
+def matched_noise(prep: Prepared, rng, segments=None) -> TrackerNoise | None:
     """``prep.noise`` rescaled so that, smoothed along the body as the recording was, it
     leaves the segment-angle noise measured on the recording after that smoothing: one
     step of indirect inference (Gourieroux, Monfort & Renault 1993) on the quantity that
@@ -269,14 +283,16 @@ def matched_noise(prep: Prepared, rng) -> TrackerNoise | None:
     displacement, while tangential noise, moving points along a curved body, shows as
     angle noise too; drawing it again as position noise would count it twice, and it is
     spread over finer scales, which the smoothing removes. The synthetic angle noise is
-    known exactly here: the difference between the skeletons with and without it."""
+    known exactly here: the difference between the skeletons with and without it.
+    ``segments`` (default: all of ``prep``'s) are the frames compared."""
     noise = prep.noise
     if noise is None or not noise.processed_angle_variance:
         return noise
     window = prep.report["denoising"].get("space_window_points")
-    present = np.isfinite(prep.xy).all(axis=(1, 2))
-    base = prep.xy[present]
-    noisy = noise.perturb(prep.xy, prep.segments, rng)[present]
+    segments = prep.segments if segments is None else segments
+    frames = np.concatenate([np.arange(s.start, s.stop) for s in segments])
+    base = prep.xy[frames]
+    noisy = noise.perturb(prep.xy, segments, rng)[frames]
 
     def angles(xy):
         even = geometry.resample_by_arclength(xy, xy.shape[1])
