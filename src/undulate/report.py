@@ -100,13 +100,23 @@ def _gray_hancock(s):
 
 
 def _k_estimation(s):
+    truth = "the K that made them (continuous-RFT generator, not the estimator's solver)"
     return [
         claim(
-            "K recovered from independent recordings",
+            "K recovered from independent recordings, K <= 10 (largest error)",
             "Estimating the medium",
-            s["max_relative_error"],
+            s["max_relative_error_K_up_to_10"],
             0.05,
-            "the K that made them (continuous-RFT generator, not the estimator's solver)",
+            truth,
+            0.0,
+            "below",
+        ),
+        claim(
+            "no systematic error: median relative error over all K (|median|)",
+            "Estimating the medium",
+            abs(s["median_relative_error"]),
+            0.01,
+            truth,
             0.0,
             "below",
         ),

@@ -64,6 +64,12 @@ def _upsample(t: np.ndarray, shapes: np.ndarray, substeps: int) -> np.ndarray:
     segments of 4 or more frames, linear otherwise); recorded frames are kept exactly."""
     if substeps == 1:
         return shapes
+    n = len(t)
+    steps = np.diff(t)
+    if 4 <= n <= MAX_OPERATOR_FRAMES and np.ptp(steps) <= 1e-9 * steps.mean():
+        # equally spaced frames: the spline is one cached linear operator in time
+        operator = _spline_operator(n, substeps * (n - 1) + 1)
+        return (operator @ shapes.reshape(n, -1)).reshape(-1, *shapes.shape[1:])
     fraction = np.arange(substeps) / substeps
     t_fine = np.concatenate(
         [t[:-1, None] + fraction * np.diff(t)[:, None], t[-1:, None]], axis=None
@@ -77,7 +83,11 @@ def _upsample(t: np.ndarray, shapes: np.ndarray, substeps: int) -> np.ndarray:
     return (1 - w) * shapes[index] + w * shapes[index + 1]
 
 
-@lru_cache(maxsize=32)
+#: Segments up to this many equally spaced frames are upsampled by a cached operator.
+MAX_OPERATOR_FRAMES = 128
+
+
+@lru_cache(maxsize=256)  # at most 0.5 MB each
 def _spline_operator(n: int, points: int) -> np.ndarray:
     """The ``(points, n)`` matrix of not-a-knot cubic-spline interpolation from n samples
     at 0..n-1 to ``points`` equally spaced positions (the spline is linear in the data)."""
@@ -106,9 +116,16 @@ def _build(prep: Prepared, window: float, substeps: int, refine: int) -> _Proble
     steps_per_window = max(1, round(window / dt))
     shapes, starts, ends, observed, frame_index, observed_poses, bodies = ([] for _ in range(7))
     offset = 0
+    # all frames at once: body frames and the refinement along the body are per frame
+    frames = np.concatenate([np.arange(s.start, s.stop) for s in prep.segments])
+    all_bodies, all_poses = geometry.to_body_frame(prep.xy[frames])
+    all_refined = _refine_along_body(all_bodies, refine)
+    first = 0
     for seg in prep.segments:
-        body, poses = geometry.to_body_frame(prep.xy[seg])
-        fine = _upsample(prep.t[seg], _refine_along_body(body, refine), substeps)
+        rows = slice(first, first + seg.stop - seg.start)
+        first = rows.stop
+        body, poses = all_bodies[rows], all_poses[rows]
+        fine = _upsample(prep.t[seg], all_refined[rows], substeps)
         n_steps = len(body) - 1
         bounds = np.unique(
             np.linspace(0, n_steps, max(1, round(n_steps / steps_per_window)) + 1)

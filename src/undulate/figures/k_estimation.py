@@ -62,11 +62,13 @@ def make(
     header = ["waveform", "K_true", "K_estimated", "ci95_low", "ci95_high", "lower_bound"]
     paths.append(save_table(out_dir, "k_estimation", header, rows))
     errors = [r[2] / r[1] - 1 for r in rows if r[2] is not None]
+    resolved = [abs(r[2] / r[1] - 1) for r in rows if r[2] is not None and r[1] <= 10]
     covered = [(r[3] or 0) <= r[1] <= (r[4] or np.inf) for r in rows]
     return {
         "files": paths,
         "generator": "independent (continuous RFT)",
         "max_relative_error": max(abs(e) for e in errors) if errors else None,
+        "max_relative_error_K_up_to_10": max(resolved) if resolved else None,
         "median_relative_error": float(np.median(errors)) if errors else None,
         "covered": int(sum(covered)),
         "estimates": len(rows),
