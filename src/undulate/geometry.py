@@ -311,16 +311,30 @@ def compose_poses(start: np.ndarray, steps: np.ndarray) -> np.ndarray:
     rigid displacements ``(steps, 3)`` (already exponentiated, see :func:`se2_exp`).
 
     ``g_{k+1} = g_k * delta_k`` on SE(2): angles add, and each translation is rotated by
-    the pose it starts from. Vectorised: cumulative sums, no loop over frames.
+    the pose it starts from (cumulative sums, compiled in one pass: the K fit calls it for
+    every trial K).
     """
-    steps = np.asarray(steps, dtype=float)
-    theta = start[2] + np.concatenate([[0.0], np.cumsum(steps[:, 2])])
-    c, s = np.cos(theta[:-1]), np.sin(theta[:-1])
-    lab_dx = c * steps[:, 0] - s * steps[:, 1]
-    lab_dy = s * steps[:, 0] + c * steps[:, 1]
-    x = start[0] + np.concatenate([[0.0], np.cumsum(lab_dx)])
-    y = start[1] + np.concatenate([[0.0], np.cumsum(lab_dy)])
-    return np.stack([x, y, theta], axis=-1)
+    steps = np.ascontiguousarray(steps, dtype=float).reshape(-1, 3)
+    return _compose_rows(np.asarray(start, dtype=float), steps)
+
+
+@njit(cache=True)
+def _compose_rows(start, steps):
+    """:func:`compose_poses`, compiled: running sums of the angle and of the rotated
+    translations (the same left-to-right summation order as ``np.cumsum``)."""
+    out = np.empty((steps.shape[0] + 1, 3))
+    out[0, 0], out[0, 1], out[0, 2] = start[0], start[1], start[2]
+    x = y = angle = 0.0
+    for i in range(steps.shape[0]):
+        heading = start[2] + angle
+        c, s = np.cos(heading), np.sin(heading)
+        x += c * steps[i, 0] - s * steps[i, 1]
+        y += s * steps[i, 0] + c * steps[i, 1]
+        angle += steps[i, 2]
+        out[i + 1, 0] = start[0] + x
+        out[i + 1, 1] = start[1] + y
+        out[i + 1, 2] = start[2] + angle
+    return out
 
 
 def apply_poses(poses: np.ndarray, body_points: np.ndarray) -> np.ndarray:

@@ -157,7 +157,7 @@ def _build(prep: Prepared, window: float, substeps: int, refine: int) -> _Proble
 #: Calibration replicates simulate at most this many frames (whole segments, evenly
 #: spread): the noise factor does not depend on the length, and the replicates' spread is
 #: scaled back to the whole recording by the square root of the window counts.
-REPLICATE_FRAMES = 3000
+REPLICATE_FRAMES = 2000
 #: Fewest points a coarse copy of the skeletons may have for the resolution check.
 COARSEST_CHECK_POINTS = 7
 #: Assumed order of the error of K in the skeleton spacing (cubic-spline shapes).
@@ -391,6 +391,31 @@ class _NoiseCalibration:
         return centre - half / self.factor, centre + half / self.factor
 
 
+@dataclass
+class _ReplicateFit:
+    log_best: float
+    top: bool  # the minimum sits on the upper bound
+    misfit: float  # mean window misfit at the minimum
+    windows: int
+
+
+def _replicate_fit(replica: Prepared, bounds, settings) -> _ReplicateFit:
+    """The log-K minimiser of a replicate's misfit within ``bounds`` (log K), by bounded
+    Brent minimisation (a dozen solves instead of a grid's)."""
+    from scipy.optimize import minimize_scalar
+
+    problem = _build(replica, settings["window"], settings["substeps"], settings["refine"])
+
+    def total(log_K):
+        return float(problem.errors(problem.predicted(np.exp(log_K))[0]).sum())
+
+    best = minimize_scalar(total, bounds=bounds, method="bounded", options={"xatol": 1e-4})
+    windows = len(problem.observed)
+    return _ReplicateFit(
+        float(best.x), bool(best.x > bounds[1] - 1e-3), best.fun / windows, windows
+    )
+
+
 def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
     """Noise calibration at ``K_hat`` by parametric bootstrap (Efron & Tibshirani 1993,
     ch. 10): replicates made from the denoised shapes moved at ``K_hat`` with fresh
@@ -403,7 +428,7 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
     if replicates == 0 or not noisy or not prep.report["denoising"]["applied"]:
         return _NoiseCalibration()
     lo, hi = fit.K_grid[0], fit.K_grid[-1]
-    local = np.geomspace(max(lo, K_hat / 2), min(hi, max(K_hat * 8, K_hat + 1)), 31)
+    bounds = (np.log(max(lo, K_hat / 2)), np.log(min(hi, max(K_hat * 8, K_hat + 1))))
     segments = fit.problem.segments
     kept = {s.start for s in evenly_spread(segments, REPLICATE_FRAMES)}
     chosen = [i for i, s in enumerate(segments) if s.start in kept]
@@ -412,18 +437,16 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
     fits = []
     for _ in range(replicates):
         pseudo = _pseudo_recording(recording, prep, fit.problem, poses, noise, rng, chosen)
-        replica = prepare(pseudo, n_points=settings["n_points"], denoise=True)
-        fits.append(
-            _fit(replica, local, settings["window"], settings["substeps"], settings["refine"])
-        )
+        replica = prepare(pseudo, n_points=settings["n_points"], denoise=True, measure_noise=False)
+        fits.append(_replicate_fit(replica, bounds, settings))
     logs = np.array([f.log_best for f in fits])
-    top = np.array([f.on_edge and f.log_best >= np.log(local[-1]) for f in fits])
+    top = np.array([f.top for f in fits])
     a_rep = np.where(top, 1.0, anisotropy(np.exp(logs)))
     a_hat = float(anisotropy(K_hat))
-    misfits = [f.errors.sum(axis=0).min() / len(f.problem.observed) for f in fits]
+    misfits = [f.misfit for f in fits]
     recorded = fit.errors.sum(axis=0).min() / len(fit.problem.observed)
     # replicates of a subset of the windows spread wider by sqrt(all / used)
-    thinning = np.sqrt(np.mean([len(f.problem.observed) for f in fits]) / len(fit.problem.observed))
+    thinning = np.sqrt(np.mean([f.windows for f in fits]) / len(fit.problem.observed))
     ratios = a_rep / a_hat if abs(a_hat) > 1e-9 else np.ones(replicates)
     return _NoiseCalibration(
         factor=float(ratios.mean()),

@@ -59,9 +59,12 @@ class Prepared:
     noise: TrackerNoise | None = None
 
 
-def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
+def prepare(
+    recording, n_points: int = 49, denoise: bool = True, measure_noise: bool = True
+) -> Prepared:
     """Smooth along the body, resample, check, orient and smooth in time a
-    :class:`~undulate.io.Recording` (see the module docstring)."""
+    :class:`~undulate.io.Recording` (see the module docstring); ``measure_noise``: also
+    measure the tracker noise in time (:mod:`~undulate.estimate.noise`)."""
     _require_shapes(recording)
     present = recording.valid & (geometry.body_length(np.nan_to_num(recording.xy)) > 0)
     raw = recording.xy[present].copy()
@@ -70,8 +73,9 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
     # chords would turn a coarse skeleton into a polygon and bias K; the fit refines the
     # recorded points by cubic splines instead
     n_points = min(int(n_points), recording.points)
-    rough = np.full((recording.frames, n_points, 2), np.nan)
-    rough[present] = geometry.resample_by_arclength(raw, n_points)  # before any smoothing
+    rough = np.full((recording.frames, n_points, 2), np.nan) if measure_noise else None
+    if measure_noise:
+        rough[present] = geometry.resample_by_arclength(raw, n_points)  # before smoothing
     space = _denoise_space(raw, sigma) if denoise else {"space_window_points": None}
     xy = np.full((recording.frames, n_points, 2), np.nan)
     xy[present] = geometry.resample_by_arclength(raw, n_points)
@@ -84,9 +88,12 @@ def prepare(recording, n_points: int = 49, denoise: bool = True) -> Prepared:
     if not segments:
         raise InputError(f"{recording.source}: no two consecutive usable frames to fit")
     flipped = geometry.head_tail_parity(xy, segments)
-    xy[flipped], rough[flipped] = xy[flipped, ::-1], rough[flipped, ::-1]
-    frame_interval = float(np.median(np.diff(recording.t)))
-    tracker_noise = measure_tracker_noise(rough, segments, frame_interval, sigma)
+    xy[flipped] = xy[flipped, ::-1]
+    tracker_noise = None
+    if measure_noise:
+        rough[flipped] = rough[flipped, ::-1]
+        frame_interval = float(np.median(np.diff(recording.t)))
+        tracker_noise = measure_tracker_noise(rough, segments, frame_interval, sigma)
     keep = np.zeros(recording.frames, dtype=bool)
     for seg in segments:
         keep[seg] = True
@@ -217,14 +224,19 @@ def _noise_gain(n: int, window: int | None, order: int) -> float:
 def _cp_window(blocks, axis: int, order: int, candidates, sigma: float) -> int | None:
     """The window (or None: no smoothing) minimising Mallows' Cp / Stein's unbiased risk,
     ``RSS - N sigma^2 + 2 sigma^2 tr S`` pooled over ``blocks``, for noise ``sigma``
-    estimated independently of the smoother."""
+    estimated independently of the smoother. Blocks of one length along ``axis`` are
+    smoothed together (the smoother acts on each column alone)."""
     total = sum(b.size for b in blocks)
+    groups = {}
+    for b in blocks:
+        groups.setdefault(b.shape[axis], []).append(
+            np.moveaxis(b, axis, 0).reshape(b.shape[axis], -1)
+        )
+    stacks = {n: np.concatenate(g, axis=1) for n, g in groups.items()}
     best, best_risk = None, total * sigma**2  # no smoothing: the risk is the noise
     for window in candidates:
-        rss = sum(float(np.sum((b - _smooth(b, axis, window, order)) ** 2)) for b in blocks)
-        trace = sum(
-            b.size // b.shape[axis] * _savgol_trace(b.shape[axis], window, order) for b in blocks
-        )
+        rss = sum(float(np.sum((x - _smooth(x, 0, window, order)) ** 2)) for x in stacks.values())
+        trace = sum(x.shape[1] * _savgol_trace(n, window, order) for n, x in stacks.items())
         risk = rss - total * sigma**2 + 2 * sigma**2 * trace
         if risk < best_risk:
             best, best_risk = window, risk
