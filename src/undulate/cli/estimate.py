@@ -55,14 +55,15 @@ WELL_RESOLVED_POINTS = 13
     type=Number(low=1, integer=True),
     default=1000,
     show_default=True,
-    help="Window-bootstrap replicates for the 95% interval.",
+    help="Window-bootstrap replicates (the 95% interval when no tracker noise is measurable).",
 )
 @click.option(
     "--calibrate",
     type=COUNT0,
     default=12,
     show_default=True,
-    help="Parametric-bootstrap replicates for the noise-bias correction (0: off; else >= 2).",
+    help="Parametric-bootstrap replicates with the measured tracker noise: the noise-bias "
+    "correction and the 95% interval (0: off, window-bootstrap interval; else >= 2).",
 )
 @click.option("--seed", type=SEED, default=0, show_default=True, help="Random seed (>= 0).")
 @click.option("--no-denoise", is_flag=True, help="Use the skeletons as recorded.")

@@ -1,5 +1,6 @@
 """The K fit: the drag ratio for which the rigid motion predicted from the shape changes
-matches the motion observed, window by window, with a bootstrap interval over windows.
+matches the motion observed, window by window, corrected for tracker noise and with a
+parametric-bootstrap interval.
 
 At low Re the path is fixed by the shapes and K alone (c_par only sets the time scale of
 forces), so for each trial K the exact solver moves the observed body-frame shapes and the
@@ -10,8 +11,14 @@ window's start) is compared with the observed one. The misfit of window w is::
 
 with ``l_g = L / sqrt(12)`` (the radius of gyration of a straight body) putting rotation
 on the scale of translation. K minimises ``sum_w e_w``, found on a log-spaced grid and
-refined by a parabola in log K. The 95% interval resamples windows with replacement
-(nonparametric bootstrap, Efron & Tibshirani 1993, ch. 13, percentile interval). Where the
+refined by a parabola in log K. Tracker noise is measured in time
+(:mod:`~undulate.estimate.noise`) and carried through the whole procedure by parametric
+replicates at the estimate (Efron & Tibshirani 1993, ch. 10): noise that tilts the
+skeleton's segments inflates the fitted anisotropy ``a = (K - 1) / (K + 1)`` by a factor
+the replicates measure and the estimate divides out, and their spread gives the 95%
+interval (Student's t, scaled by the square root of the misfit dispersion where the model
+fits worse than the noise explains). Without measurable noise the interval resamples
+windows with replacement (nonparametric bootstrap, ch. 13, percentile interval). Where the
 misfit keeps falling towards the top of the range (slip too small to resolve, K large)
 the data give only a lower bound, and the result says so.
 
@@ -483,9 +490,11 @@ def estimate_k(
         window: window length (s) of the compared motions; the bootstrap unit.
         substeps: solver steps per recorded frame interval (time upsampling).
         refine: solver segments per skeleton segment (cubic-spline refinement).
-        bootstrap: window-bootstrap replicates for the 95% interval.
-        calibrate: parametric-bootstrap replicates that measure and remove the bias that
-            tracker noise and denoising leave in K (0: no correction).
+        bootstrap: window-bootstrap replicates (the 95% interval where no tracker noise is
+            measurable; otherwise they only flag an upper end the data cannot bound).
+        calibrate: parametric-bootstrap replicates with the measured tracker noise, which
+            measure and remove the bias that noise and denoising leave in K and give the
+            95% interval (0: no correction, window-bootstrap interval).
         seed: int or Generator; same seed, same result.
         n_points, denoise: preprocessing (see :func:`~undulate.estimate.prepare`).
         progress: show a progress bar over the K grid.
