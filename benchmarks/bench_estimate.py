@@ -5,8 +5,9 @@ of the body length correlated along the body (0.05 L) and in time (80 ms), 3% of
 dropped plus two bursts of 8, 1% head-tail swaps; 49-point skeletons at 25 fps for 20 s.
 
 For each gait (crawl 0.5 Hz, swim 2 Hz) and K it prints the bias (median and mean of
-K_hat / K - 1), the coverage of the 95% interval, how often only a lower bound was given
-and whether it held, and seconds per estimate. ``--generator solver`` makes the recordings
+K_hat / K - 1) and the spread (sd) of K_hat / K - 1 over seeds, the coverage of the 95%
+interval and its median relative width, how often only a lower bound was given and
+whether it held, and seconds per estimate. ``--generator solver`` makes the recordings
 with the estimator's own solver instead (a consistency check, not an accuracy one).
 
     python benchmarks/bench_estimate.py [--repeats 50] [--K 1.2 1.5 ...] [--workers 2] [--json]
