@@ -364,8 +364,9 @@ class _NoiseCalibration:
     drag towards isotropy in the model, so the fit answers with a larger anisotropy; see
     :mod:`~undulate.estimate.noise`); the replicates' spread of log K and of the
     anisotropy; and the dispersion: the recording's mean window misfit over the
-    replicates' (above 1 where the model fits the recording worse than its own noise
-    explains)."""
+    replicates', kept only where the recording fits worse than every replicate (a
+    parametric-bootstrap goodness-of-fit test at about the 1 / (replicates + 1) level),
+    1 otherwise."""
 
     factor: float = 1.0
     factor_se: float = 0.0
@@ -382,10 +383,10 @@ class _NoiseCalibration:
     def interval(self, a_fit: float, K_fit: float, widen_log_K: float = 0.0):
         """95% range ``(lo, hi)`` of the true anisotropy: the replicates' spread times
         Student's t (their count - 1 degrees of freedom) and the square root of the
-        dispersion where it exceeds 1 (quasi-likelihood scaling, McCullagh & Nelder 1989,
-        sec. 9.2), the resolution uncertainty ``widen_log_K`` carried to the anisotropy
-        (``da / dlog K = 2 K / (K + 1)^2``) and the factor's own 95% error, in quadrature,
-        about ``a_fit / factor``."""
+        dispersion where the model fails its goodness-of-fit test (quasi-likelihood
+        scaling, McCullagh & Nelder 1989, sec. 9.2), the resolution uncertainty
+        ``widen_log_K`` carried to the anisotropy (``da / dlog K = 2 K / (K + 1)^2``) and
+        the factor's own 95% error, in quadrature, about ``a_fit / factor``."""
         from scipy.stats import t
 
         scale = t.ppf(0.975, self.replicates - 1) * np.sqrt(max(1.0, self.dispersion))
@@ -460,7 +461,7 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
         factor_se=float(ratios.std(ddof=1) / np.sqrt(replicates)),
         spread_log_K=float(thinning * logs[~top].std(ddof=1)) if (~top).sum() > 1 else 0.0,
         spread_anisotropy=float(thinning * a_rep.std(ddof=1)),
-        dispersion=float(recorded / np.mean(misfits)) if np.mean(misfits) > 0 else 1.0,
+        dispersion=float(recorded / np.mean(misfits)) if recorded > max(misfits) > 0 else 1.0,
         replicates=replicates,
         top_edge=int(top.sum()),
     )
