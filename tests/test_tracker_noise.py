@@ -21,6 +21,7 @@ from undulate.estimate.noise import (
     angle_steps,
     difference_gain,
     measure_tracker_noise,
+    segment_vectors,
 )
 from undulate.estimate.preprocess import matched_noise
 
@@ -38,11 +39,6 @@ def clean(crawl_gait):
     return independent_recording(
         crawl_gait, 27.0, noise=0.0, missing=0.0, bursts=0, swaps=0, seed=2
     )
-
-
-def _angles(xy):
-    d = np.diff(xy, axis=1)
-    return d[..., 0] + 1j * d[..., 1]
 
 
 def test_difference_gain_matches_white_noise_and_simulation():
@@ -74,7 +70,8 @@ def test_measurement_recovers_correlated_noise_on_a_crawl(clean):
     noise = tracker_noise(clean.xy.shape, sigma, length, frames, rng)
     noisy = geometry.resample_by_arclength(clean.xy + noise, 49)
     truth = np.angle(
-        _angles(noisy) * np.conj(_angles(geometry.resample_by_arclength(clean.xy, 49)))
+        segment_vectors(noisy)
+        * np.conj(segment_vectors(geometry.resample_by_arclength(clean.xy, 49)))
     )
     model = measure_tracker_noise(noisy, [slice(0, len(noisy))], 0.04, white_sd=0.0)
     assert model is not None
@@ -119,7 +116,7 @@ def test_matching_counts_tangential_noise_once(crawl_gait):
 
         def angles(xy):
             even = geometry.resample_by_arclength(xy, xy.shape[1])
-            return _angles(_smooth(even, 1, window, SPACE_ORDER) if window else even)
+            return segment_vectors(_smooth(even, 1, window, SPACE_ORDER) if window else even)
 
         return np.mean(np.angle(angles(noisy) * np.conj(angles(prep.xy))) ** 2)
 

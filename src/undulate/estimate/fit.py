@@ -38,7 +38,7 @@ from .. import geometry
 from ..errors import ParameterError
 from ..solver import DragRatioFamily, integrate_poses
 from ..solver.core import checked_shapes
-from .preprocess import Prepared, evenly_spread, matched_noise, prepare
+from .preprocess import Prepared, matched_noise, prepare, spread_step
 
 
 @dataclass
@@ -438,8 +438,7 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
     lo, hi = fit.K_grid[0], fit.K_grid[-1]
     bounds = (np.log(max(lo, K_hat / 2)), np.log(min(hi, max(K_hat * 8, K_hat + 1))))
     segments = fit.problem.segments
-    kept = {s.start for s in evenly_spread(segments, REPLICATE_FRAMES)}
-    chosen = [i for i, s in enumerate(segments) if s.start in kept]
+    chosen = range(0, len(segments), spread_step(segments, REPLICATE_FRAMES))
     subset = [segments[i] for i in chosen]
     noise = float(sigma) if prep.noise is None else matched_noise(prep, rng, subset)
     fits = []

@@ -60,12 +60,19 @@ def difference_gain(order: int, rho: float) -> float:
     return float(c @ rho ** np.abs(k[:, None] - k[None, :]) @ c)
 
 
+def segment_vectors(xy: np.ndarray) -> np.ndarray:
+    """The segments between successive points of skeletons ``(..., points, 2)`` as
+    complex numbers ``(..., points - 1)``: the angle between two such sets is
+    ``np.angle(a * conj(b))``, in (-pi, pi], free of any 2 pi ambiguity."""
+    d = np.diff(xy, axis=-2)
+    return d[..., 0] + 1j * d[..., 1]
+
+
 def angle_steps(xy: np.ndarray) -> np.ndarray:
     """Change (rad) of each segment's angle from one frame to the next, ``(frames - 1,
     points - 1)``, in (-pi, pi]: the first time difference of the segment angles, free of
     the 2 pi ambiguity of the angles themselves."""
-    d = np.diff(xy, axis=-2)
-    z = d[..., 0] + 1j * d[..., 1]
+    z = segment_vectors(xy)
     return np.angle(z[1:] * np.conj(z[:-1]))
 
 
@@ -124,23 +131,21 @@ class TrackerNoise:
         return replace(self, position_covariance=self.position_covariance * float(factor))
 
 
-def frame_correlation(xy: np.ndarray, segments) -> tuple[float, int]:
-    """Lag-one correlation ``rho`` of the noise between frames and the samples used, from
+def frame_correlation(xy: np.ndarray, segments) -> float:
+    """Lag-one correlation ``rho`` of the noise between frames, from
     ``corr(D_t D_s^q theta)`` at lag one ``= -(1 - rho) / 2`` (AR(1)) for the segment angles
     ``theta``, ``q = min(BODY_ORDER, segments - 2)`` differences along the body."""
     q = min(BODY_ORDER, xy.shape[1] - 3)
     lagged = total = 0.0
-    samples = 0
     for seg in segments:
         d = np.diff(angle_steps(xy[seg]), n=q, axis=1)
         if len(d) < 2:
             continue
         lagged += float(np.sum(d[1:] * d[:-1]))
         total += float(np.sum(d * d))
-        samples += d.size
     if total <= 0:
-        return 0.0, samples
-    return float(np.clip(1 + 2 * lagged / total, 0.0, RHO_MAX)), samples
+        return 0.0
+    return float(np.clip(1 + 2 * lagged / total, 0.0, RHO_MAX))
 
 
 def _white_angle_covariance(segments: int, white_sd: float, spacing: float) -> np.ndarray:
@@ -162,7 +167,7 @@ def _angle_noise(xy: np.ndarray, segments):
     of skeletons ``xy``, or None with too few samples (see the module docstring)."""
     if xy.shape[1] < 4:
         return None
-    rho, _ = frame_correlation(xy, segments)
+    rho = frame_correlation(xy, segments)
     p = TIME_ORDER
     covariance, samples = 0.0, 0
     for seg in segments:

@@ -22,7 +22,7 @@ import numpy as np
 from .. import geometry
 from ..errors import InputError
 from ..io.recording import runs
-from .noise import TrackerNoise, angle_noise_variance, measure_tracker_noise
+from .noise import TrackerNoise, angle_noise_variance, measure_tracker_noise, segment_vectors
 
 #: Body lengths outside this fraction of the median are set aside.
 LENGTH_TOLERANCE = 0.25
@@ -243,12 +243,11 @@ def _cp_window(blocks, axis: int, order: int, candidates, sigma: float) -> int |
     return best
 
 
-def evenly_spread(segments, max_frames: int) -> list:
-    """Every k-th of ``segments`` (slices), k the smallest step that keeps their frames
-    within ``max_frames`` (all of them when they already are)."""
+def spread_step(segments, max_frames: int) -> int:
+    """The smallest k for which every k-th of ``segments`` (slices) keeps their frames
+    within ``max_frames`` (1 when they already are): ``segments[::k]`` spreads evenly."""
     total = sum(s.stop - s.start for s in segments)
-    step = max(1, int(np.ceil(total / max_frames)))
-    return list(segments[::step])
+    return max(1, int(np.ceil(total / max_frames)))
 
 
 def _denoise_space(raw: np.ndarray, sigma: float) -> dict:
@@ -270,7 +269,7 @@ def _denoise_time(xy: np.ndarray, segments, sigma: float) -> dict:
     widest = int(min(41, np.median(lengths)))
     widest -= 1 - widest % 2
     long_enough = [s for s in segments if s.stop - s.start >= widest]
-    blocks = [xy[s] for s in evenly_spread(long_enough, SCORING_FRAMES)]
+    blocks = [xy[s] for s in long_enough[:: spread_step(long_enough, SCORING_FRAMES)]]
     windows = list(range(TIME_ORDER + 3 - TIME_ORDER % 2, widest + 1, 2))
     w_time = _cp_window(blocks, 0, TIME_ORDER, windows, sigma) if blocks else None
     smoothed = 0
@@ -306,12 +305,10 @@ def matched_noise(prep: Prepared, rng, segments=None) -> TrackerNoise | None:
     base = prep.xy[frames]
     noisy = noise.perturb(prep.xy, segments, rng)[frames]
 
-    def angles(xy):
+    def segments_as_smoothed(xy):
         even = geometry.resample_by_arclength(xy, xy.shape[1])
-        if window is not None:
-            even = _smooth(even, 1, window, SPACE_ORDER)
-        d = np.diff(even, axis=1)
-        return d[..., 0] + 1j * d[..., 1]
+        return segment_vectors(even if window is None else _smooth(even, 1, window, SPACE_ORDER))
 
-    added = float(np.mean(np.angle(angles(noisy) * np.conj(angles(base))) ** 2))
+    turned = segments_as_smoothed(noisy) * np.conj(segments_as_smoothed(base))
+    added = float(np.mean(np.angle(turned) ** 2))
     return noise.scaled(noise.processed_angle_variance / added) if added > 0 else noise
