@@ -424,6 +424,19 @@ def _replicate_fit(replica: Prepared, bounds, settings) -> _ReplicateFit:
     )
 
 
+def _replicate_fits(recording, prep, problem, poses, noise, chosen, bounds, settings, count, rng):
+    """``count`` parametric replicates (:func:`_pseudo_recording` of the shapes of ``prep``
+    moved as ``poses``, with fresh ``noise``: anything with the
+    :meth:`~undulate.estimate.noise.TrackerNoise.perturb` method, or an sd in m), each
+    prepared without noise measurement and fitted within ``bounds`` (log K)."""
+    fits = []
+    for _ in range(count):
+        pseudo = _pseudo_recording(recording, prep, problem, poses, noise, rng, chosen)
+        replica = prepare(pseudo, n_points=settings["n_points"], denoise=True, measure_noise=False)
+        fits.append(_replicate_fit(replica, bounds, settings))
+    return fits
+
+
 def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
     """Noise calibration at ``K_hat`` by parametric bootstrap (Efron & Tibshirani 1993,
     ch. 10): replicates made from the denoised shapes moved at ``K_hat`` with fresh
@@ -441,11 +454,9 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
     chosen = range(0, len(segments), spread_step(segments, REPLICATE_FRAMES))
     subset = [segments[i] for i in chosen]
     noise = float(sigma) if prep.noise is None else matched_noise(prep, rng, subset)
-    fits = []
-    for _ in range(replicates):
-        pseudo = _pseudo_recording(recording, prep, fit.problem, poses, noise, rng, chosen)
-        replica = prepare(pseudo, n_points=settings["n_points"], denoise=True, measure_noise=False)
-        fits.append(_replicate_fit(replica, bounds, settings))
+    fits = _replicate_fits(
+        recording, prep, fit.problem, poses, noise, chosen, bounds, settings, replicates, rng
+    )
     logs = np.array([f.log_best for f in fits])
     top = np.array([f.top for f in fits])
     a_rep = np.where(top, 1.0, anisotropy(np.exp(logs)))
