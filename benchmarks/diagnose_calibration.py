@@ -6,16 +6,14 @@ actual inflation of the anisotropy ``a = (K - 1) / (K + 1)``, ``a_fit / a_true -
 to the mean inflation of parametric replicates built three ways:
 
 - ``as built``: the estimator's own replicates (denoised recorded shapes moved at the
-  uncorrected estimate, noise of the measured and matched model);
+  uncorrected estimate, noise of the measured model);
 - ``clean truth``: the generator's clean shapes moved at the true K, same noise model
   (the difference from ``as built`` is what the recording's residual noise, carried into
   the replicates' truth, costs);
 - ``clean truth, generator noise``: the same with fresh noise of the generator's own
   family (the difference from ``clean truth`` is the measured noise model's error);
-- ``clean truth, unmatched model``: the measured model before the matching step
-  (:func:`~undulate.estimate.preprocess.matched_noise`), and the same with the
-  generator's frame correlation in place of the measured one (which parts of the model
-  err: the matching, the frame correlation, the covariance).
+- ``clean truth, generator rho``: the measured model with the generator's frame
+  correlation in place of the measured one (how much of the model's error is that).
 
 It also prints the segment-angle noise left after smoothing along the body, exact (noisy
 against clean skeletons) and as measured from the recording, and the measured frame
@@ -93,7 +91,7 @@ def one(job) -> dict:
     gait_name, K, seed = job
     from undulate.estimate import fit as F
     from undulate.estimate import independent_recording, prepare
-    from undulate.estimate.preprocess import matched_noise, spread_step
+    from undulate.estimate.preprocess import spread_step
 
     gait = _gait(gait_name)
     recording = independent_recording(gait, K, seed=seed)
@@ -108,7 +106,7 @@ def one(job) -> dict:
     rng = np.random.default_rng(seed)
     segments = fit.problem.segments
     chosen = range(0, len(segments), spread_step(segments, 2000))
-    model = matched_noise(prep, rng, [segments[i] for i in chosen])
+    model = prep.noise
     generator = GeneratorNoise(gait.length, 49)
     return {
         "actual": float(F.anisotropy(K_fit) / F.anisotropy(K) - 1),
@@ -117,10 +115,7 @@ def one(job) -> dict:
         "clean truth, generator noise": _mean_inflation(
             clean, prep_clean, fit_clean, K, generator, chosen, rng
         ),
-        "clean truth, unmatched model": _mean_inflation(
-            clean, prep_clean, fit_clean, K, prep.noise, chosen, rng
-        ),
-        "clean truth, unmatched, generator rho": _mean_inflation(
+        "clean truth, generator rho": _mean_inflation(
             clean, prep_clean, fit_clean, K, replace(prep.noise, rho=generator.rho), chosen, rng
         ),
         "angle noise exact (rad2)": _processed_angle_noise(prep, prep_clean),

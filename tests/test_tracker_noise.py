@@ -1,9 +1,9 @@
 """Tracker noise read in time (undulate.estimate.noise): the measurement recovers noise of
 known structure added to clean recordings of the independent generator, draws from the
 model have the covariance and frame correlation asked for, point-to-point independent
-noise is left to the white model, the indirect-inference step removes the double count
-of tangential noise, and the K fit with the calibration is unbiased where correlated
-noise used to push K up by a fifth (crawl, K = 50)."""
+noise is left to the white model, the frame correlation of a fast swim is read on the
+recorded points without the body's shape leaking in, and the K fit with the calibration
+is unbiased where correlated noise used to push K up by a fifth (crawl, K = 50)."""
 
 from __future__ import annotations
 
@@ -23,7 +23,6 @@ from undulate.estimate.noise import (
     measure_tracker_noise,
     segment_vectors,
 )
-from undulate.estimate.preprocess import matched_noise
 
 L = 1e-3
 TRUE_RHO = float(np.exp(-0.5))  # the generator's 80 ms at 25 fps
@@ -67,13 +66,13 @@ def test_angle_steps_are_free_of_the_two_pi_wrap():
 def test_measurement_recovers_correlated_noise_on_a_crawl(clean):
     rng = np.random.default_rng(4)
     sigma, length, frames = 0.004 * L, 0.05 * 48, 2.0
-    noise = tracker_noise(clean.xy.shape, sigma, length, frames, rng)
-    noisy = geometry.resample_by_arclength(clean.xy + noise, 49)
+    recorded = clean.xy + tracker_noise(clean.xy.shape, sigma, length, frames, rng)
+    noisy = geometry.resample_by_arclength(recorded, 49)
     truth = np.angle(
         segment_vectors(noisy)
         * np.conj(segment_vectors(geometry.resample_by_arclength(clean.xy, 49)))
     )
-    model = measure_tracker_noise(noisy, [slice(0, len(noisy))], 0.04, white_sd=0.0)
+    model = measure_tracker_noise(noisy, [slice(0, len(noisy))], 0.04, 0.0, recorded)
     assert model is not None
     assert model.rho == pytest.approx(TRUE_RHO, abs=0.05)
     assert model.angle_variance == pytest.approx(np.mean(truth**2), rel=0.15)
@@ -101,30 +100,26 @@ def test_draws_have_the_model_covariance_and_frame_correlation():
     assert lag_one == pytest.approx(0.6, abs=0.02)
 
 
-def test_matching_counts_tangential_noise_once(crawl_gait):
-    """The smoothed angle noise of draws from the matched model equals what was measured
-    on the recording, and the raw model (which reads all angle noise as normal
-    displacement) overshoots it."""
-    rec = independent_recording(crawl_gait, 27.0, missing=0.0, bursts=0, swaps=0, seed=3)
-    prep = prepare(rec)
-    target = prep.noise.processed_angle_variance
-    window = prep.report["denoising"]["space_window_points"]
-    from undulate.estimate.preprocess import SPACE_ORDER, _smooth
+def test_frame_correlation_is_read_on_the_recorded_points_of_a_fast_swim():
+    """A 2 Hz swim at 25 fps turns its segments fast enough that the body's own shape
+    change leaks into the lag-one products: with two differences along the body the
+    frame correlation reads 0.64-0.70 (true 0.607); with four, on the points as recorded,
+    0.634 +- 0.026 for one 20 s recording (20 seeds), here 60 s. The processed angle
+    noise then comes out within 25% of its exact value (it was 32% high)."""
+    import undulate.estimate.noise as noise
 
-    def smoothed_angle_variance(model, rng):
-        noisy = model.perturb(prep.xy, prep.segments, rng)
-
-        def angles(xy):
-            even = geometry.resample_by_arclength(xy, xy.shape[1])
-            return segment_vectors(_smooth(even, 1, window, SPACE_ORDER) if window else even)
-
-        return np.mean(np.angle(angles(noisy) * np.conj(angles(prep.xy))) ** 2)
-
-    matched = matched_noise(prep, np.random.default_rng(7))
-    assert smoothed_angle_variance(prep.noise, np.random.default_rng(8)) > 1.1 * target
-    assert smoothed_angle_variance(matched, np.random.default_rng(9)) == pytest.approx(
-        target, rel=0.05
+    swim = gaits.celegans_swim(length=L, frequency=2.0, n_points=49)
+    rec = independent_recording(swim, 27.0, seed=11, duration=60.0)
+    clean = independent_recording(swim, 27.0, seed=11, duration=60.0, noise=0.0)
+    prep, prep_clean = prepare(rec), prepare(clean)
+    assert prep.noise.rho == pytest.approx(TRUE_RHO, abs=0.04)
+    resampled = prepare(rec, denoise=False, measure_noise=False).xy
+    assert noise.frame_correlation(resampled, prep.segments, 2) > prep.noise.rho + 0.01
+    frames = np.concatenate([np.arange(s.start, s.stop) for s in prep.segments])
+    exact = np.angle(
+        segment_vectors(prep.xy[frames]) * np.conj(segment_vectors(prep_clean.xy[frames]))
     )
+    assert prep.noise.processed_angle_variance == pytest.approx(np.mean(exact**2), rel=0.25)
 
 
 @settings(max_examples=50, deadline=None)

@@ -38,7 +38,7 @@ from .. import geometry
 from ..errors import ParameterError
 from ..solver import DragRatioFamily, integrate_poses
 from ..solver.core import checked_shapes
-from .preprocess import Prepared, matched_noise, prepare, spread_step
+from .preprocess import Prepared, prepare, spread_step
 
 
 @dataclass
@@ -452,8 +452,7 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
     bounds = (np.log(max(lo, K_hat / 2)), np.log(min(hi, max(K_hat * 8, K_hat + 1))))
     segments = fit.problem.segments
     chosen = range(0, len(segments), spread_step(segments, REPLICATE_FRAMES))
-    subset = [segments[i] for i in chosen]
-    noise = float(sigma) if prep.noise is None else matched_noise(prep, rng, subset)
+    noise = float(sigma) if prep.noise is None else prep.noise
     fits = _replicate_fits(
         recording, prep, fit.problem, poses, noise, chosen, bounds, settings, replicates, rng
     )

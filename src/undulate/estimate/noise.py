@@ -16,9 +16,10 @@ time, not along the body (Gasser, Sroka & Jennen-Steinmetz 1986 use the same ide
 one axis):
 
 - its correlation between successive frames, ``rho``, from the lag-one correlation of
-  first time differences of high-order differences along the body (which remove the
-  body's shape while keeping the noise's fine scales); for AR(1) noise
-  ``corr(D_t e_t, D_t e_{t+1}) = -(1 - rho) / 2``;
+  first time differences of fourth differences along the body (which remove the body's
+  shape while keeping the noise's fine scales), on the points as recorded: resampling by
+  arclength mixes the noise's tangential part into fine scales that decorrelate faster;
+  for AR(1) noise ``corr(D_t e_t, D_t e_{t+1}) = -(1 - rho) / 2``;
 - the covariance of the segment-angle noise between all pairs of segments, from
   ``p``-th time differences of the segment angles, divided by the noise gain
   ``g_p(rho) = sum_jk c_j c_k rho^|j-k|`` of the difference filter ``c`` (binomial with
@@ -39,8 +40,11 @@ import numpy as np
 
 #: Order of the time differences that measure the segment-angle noise.
 TIME_ORDER = 5
-#: Order of the differences along the body that remove the shape before ``rho`` is read.
-BODY_ORDER = 2
+#: Order of the differences along the body that remove the shape before ``rho`` is read
+#: (on the recorded points; measured on the independent generator, 4 seeds, K = 100, true
+#: rho 0.607: order 2 reads 0.69 for a crawl and 0.70 for a swim, order 4 reads 0.61 and
+#: 0.635, where the body's own shape change no longer dominates the lag-one products).
+BODY_ORDER = 4
 #: Fewest time-difference samples (frames x segments) for a noise model.
 MIN_SAMPLES = 500
 #: Angle noise below this multiple of what point-to-point independent noise explains is
@@ -131,11 +135,11 @@ class TrackerNoise:
         return replace(self, position_covariance=self.position_covariance * float(factor))
 
 
-def frame_correlation(xy: np.ndarray, segments) -> float:
+def frame_correlation(xy: np.ndarray, segments, body_order: int = BODY_ORDER) -> float:
     """Lag-one correlation ``rho`` of the noise between frames, from
     ``corr(D_t D_s^q theta)`` at lag one ``= -(1 - rho) / 2`` (AR(1)) for the segment angles
-    ``theta``, ``q = min(BODY_ORDER, segments - 2)`` differences along the body."""
-    q = min(BODY_ORDER, xy.shape[1] - 3)
+    ``theta``, ``q = min(body_order, segments - 2)`` differences along the body."""
+    q = min(body_order, xy.shape[1] - 3)
     lagged = total = 0.0
     for seg in segments:
         d = np.diff(angle_steps(xy[seg]), n=q, axis=1)
@@ -156,18 +160,19 @@ def _white_angle_covariance(segments: int, white_sd: float, spacing: float) -> n
     return (white_sd / spacing) ** 2 * k
 
 
-def angle_noise_variance(xy: np.ndarray, segments) -> float | None:
-    """Mean segment-angle noise variance (rad^2) of skeletons ``xy``, measured in time."""
-    measured = _angle_noise(xy, segments)
-    return None if measured is None else float(np.mean(np.diag(measured[1])))
+def angle_noise_variance(xy: np.ndarray, segments, rho: float) -> float | None:
+    """Mean segment-angle noise variance (rad^2) of skeletons ``xy``, measured in time,
+    for noise of frame correlation ``rho``."""
+    measured = _angle_noise(xy, segments, rho)
+    return None if measured is None else float(np.mean(np.diag(measured[0])))
 
 
-def _angle_noise(xy: np.ndarray, segments):
-    """``(rho, covariance (segments, segments) rad^2, samples)`` of the segment-angle noise
-    of skeletons ``xy``, or None with too few samples (see the module docstring)."""
+def _angle_noise(xy: np.ndarray, segments, rho: float):
+    """``(covariance (segments, segments) rad^2, samples)`` of the segment-angle noise of
+    skeletons ``xy`` for noise of frame correlation ``rho``, or None with too few samples
+    (see the module docstring)."""
     if xy.shape[1] < 4:
         return None
-    rho = frame_correlation(xy, segments)
     p = TIME_ORDER
     covariance, samples = 0.0, 0
     for seg in segments:
@@ -178,13 +183,17 @@ def _angle_noise(xy: np.ndarray, segments):
         samples += d.shape[0]
     if samples * (xy.shape[1] - 1) < MIN_SAMPLES:
         return None
-    return rho, covariance / samples / difference_gain(p, rho), samples * (xy.shape[1] - 1)
+    return covariance / samples / difference_gain(p, rho), samples * (xy.shape[1] - 1)
 
 
-def measure_tracker_noise(xy: np.ndarray, segments, frame_interval: float, white_sd: float):
+def measure_tracker_noise(
+    xy: np.ndarray, segments, frame_interval: float, white_sd: float, recorded=None
+):
     """The :class:`TrackerNoise` of oriented, un-smoothed skeletons ``xy (frames, points,
     2)`` (m) in ``segments`` of consecutive frames, given the point-to-point independent
-    noise ``white_sd`` (m) measured along the body (:func:`~undulate.estimate.noise_sd`).
+    noise ``white_sd`` (m) measured along the body (:func:`~undulate.estimate.noise_sd`);
+    ``recorded``: the same frames' points as recorded (any number of points, oriented),
+    from which the frame correlation is read (default ``xy``).
 
     Returns None where the recording is too short or coarse to measure, or where
     independent noise explains the segment-angle noise (less than WHITE_SHARE times its
@@ -193,10 +202,13 @@ def measure_tracker_noise(xy: np.ndarray, segments, frame_interval: float, white
     ``eta = D e_n / h`` (``D`` the difference between neighbouring points, ``h`` the
     spacing, ``e_n`` the normal displacement), ``C = h^2 D^+ Sigma_eta D^+T``, the
     minimum-norm solution (no noise that translates the whole skeleton)."""
-    measured = _angle_noise(xy, segments)
+    if xy.shape[1] < 4:
+        return None
+    rho = frame_correlation(xy if recorded is None else recorded, segments)
+    measured = _angle_noise(xy, segments, rho)
     if measured is None:
         return None
-    rho, covariance, samples = measured
+    covariance, samples = measured
     spacing = float(np.nanmedian(np.linalg.norm(np.diff(xy, axis=1), axis=-1)))
     white = _white_angle_covariance(len(covariance), white_sd, spacing)
     if np.trace(covariance) < WHITE_SHARE * np.trace(white):

@@ -22,7 +22,7 @@ import numpy as np
 from .. import geometry
 from ..errors import InputError
 from ..io.recording import runs
-from .noise import TrackerNoise, angle_noise_variance, measure_tracker_noise, segment_vectors
+from .noise import TrackerNoise, angle_noise_variance, measure_tracker_noise
 
 #: Body lengths outside this fraction of the median are set aside.
 LENGTH_TOLERANCE = 0.25
@@ -92,15 +92,19 @@ def prepare(
     tracker_noise = None
     if measure_noise:
         rough[flipped] = rough[flipped, ::-1]
+        recorded = recording.xy.copy()
+        recorded[flipped] = recorded[flipped, ::-1]
         frame_interval = float(np.median(np.diff(recording.t)))
-        tracker_noise = measure_tracker_noise(rough, segments, frame_interval, sigma)
+        tracker_noise = measure_tracker_noise(rough, segments, frame_interval, sigma, recorded)
     keep = np.zeros(recording.frames, dtype=bool)
     for seg in segments:
         keep[seg] = True
     xy[~keep] = np.nan
     if tracker_noise is not None and denoise:
         # what is left of the noise after smoothing along the body: what the fit feels
-        tracker_noise.processed_angle_variance = angle_noise_variance(xy, segments)
+        tracker_noise.processed_angle_variance = angle_noise_variance(
+            xy, segments, tracker_noise.rho
+        )
     denoising = {
         "applied": bool(denoise),
         "noise_fraction_of_length": float(sigma / median),
@@ -284,31 +288,3 @@ def _denoise_time(xy: np.ndarray, segments, sigma: float) -> dict:
         "time_polyorder": TIME_ORDER,
         "time_smoothed_frames": int(smoothed),
     }
-
-
-def matched_noise(prep: Prepared, rng, segments=None) -> TrackerNoise | None:
-    """``prep.noise`` rescaled so that, smoothed along the body as the recording was, it
-    leaves the segment-angle noise measured on the recording after that smoothing: one
-    step of indirect inference (Gourieroux, Monfort & Renault 1993) on the quantity that
-    biases K. Needed because the measurement reads every angle noise as normal
-    displacement, while tangential noise, moving points along a curved body, shows as
-    angle noise too; drawing it again as position noise would count it twice, and it is
-    spread over finer scales, which the smoothing removes. The synthetic angle noise is
-    known exactly here: the difference between the skeletons with and without it.
-    ``segments`` (default: all of ``prep``'s) are the frames compared."""
-    noise = prep.noise
-    if noise is None or not noise.processed_angle_variance:
-        return noise
-    window = prep.report["denoising"].get("space_window_points")
-    segments = prep.segments if segments is None else segments
-    frames = np.concatenate([np.arange(s.start, s.stop) for s in segments])
-    base = prep.xy[frames]
-    noisy = noise.perturb(prep.xy, segments, rng)[frames]
-
-    def segments_as_smoothed(xy):
-        even = geometry.resample_by_arclength(xy, xy.shape[1])
-        return segment_vectors(even if window is None else _smooth(even, 1, window, SPACE_ORDER))
-
-    turned = segments_as_smoothed(noisy) * np.conj(segments_as_smoothed(base))
-    added = float(np.mean(np.angle(turned) ** 2))
-    return noise.scaled(noise.processed_angle_variance / added) if added > 0 else noise
