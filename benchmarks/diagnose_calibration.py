@@ -3,7 +3,9 @@ generator (:mod:`undulate.estimate.independent`), whose clean shapes and noise a
 
 For each seed it fits the noisy recording without correction and reports the noise's
 actual inflation of the anisotropy ``a = (K - 1) / (K + 1)``, ``a_fit / a_true - 1``, next
-to the mean inflation of parametric replicates built three ways:
+to the mean inflation of parametric replicates built in several ways (and, for each, the
+replicates' spread of ``a_fit / a_true``, against the spread over seeds of the actual
+inflation, which the 95% interval should match):
 
 - ``as built``: the estimator's own replicates (denoised recorded shapes moved at the
   uncorrected estimate, noise of the measured model);
@@ -67,7 +69,7 @@ def _gait(name: str):
     return gaits.celegans_swim(length=1e-3, frequency=2.0, n_points=49)
 
 
-def _mean_inflation(recording, prep, fit, K, noise, chosen, rng) -> float:
+def _inflation(recording, prep, fit, K, noise, chosen, rng) -> tuple[float, float]:
     from undulate.estimate import fit as F
 
     bounds = (np.log(K / 2), np.log(K * 8))
@@ -75,8 +77,8 @@ def _mean_inflation(recording, prep, fit, K, noise, chosen, rng) -> float:
     fits = F._replicate_fits(
         recording, prep, fit.problem, poses, noise, chosen, bounds, SETTINGS, REPLICATES, rng
     )
-    a = F.anisotropy(np.exp([f.log_best for f in fits]))
-    return float(np.mean(a) / F.anisotropy(K) - 1)
+    a = F.anisotropy(np.exp([f.log_best for f in fits])) / F.anisotropy(K)
+    return float(a.mean() - 1), float(a.std(ddof=1))
 
 
 def _processed_angle_noise(noisy, clean) -> float:
@@ -110,12 +112,12 @@ def one(job) -> dict:
     generator = GeneratorNoise(gait.length, 49)
     return {
         "actual": float(F.anisotropy(K_fit) / F.anisotropy(K) - 1),
-        "as built": _mean_inflation(recording, prep, fit, K_fit, model, chosen, rng),
-        "clean truth": _mean_inflation(clean, prep_clean, fit_clean, K, model, chosen, rng),
-        "clean truth, generator noise": _mean_inflation(
+        "as built": _inflation(recording, prep, fit, K_fit, model, chosen, rng),
+        "clean truth": _inflation(clean, prep_clean, fit_clean, K, model, chosen, rng),
+        "clean truth, generator noise": _inflation(
             clean, prep_clean, fit_clean, K, generator, chosen, rng
         ),
-        "clean truth, generator rho": _mean_inflation(
+        "clean truth, generator rho": _inflation(
             clean, prep_clean, fit_clean, K, replace(prep.noise, rho=generator.rho), chosen, rng
         ),
         "angle noise exact (rad2)": _processed_angle_noise(prep, prep_clean),
@@ -139,10 +141,15 @@ def main(argv=None):
     report = {}
     for key in rows[0]:
         values = np.array([row[key] for row in rows])
+        if values.ndim == 2:  # replicates: mean inflation and spread
+            report[f"{key}: sd of replicates"] = {"mean": float(values[:, 1].mean()), "se": 0.0}
+            values = values[:, 0]
         report[key] = {
             "mean": float(values.mean()),
             "se": float(values.std(ddof=1) / np.sqrt(len(values))),
         }
+    actual = np.array([row["actual"] for row in rows])
+    report["actual: sd over seeds"] = {"mean": float(actual.std(ddof=1)), "se": 0.0}
     report["frame correlation of the generator"] = {
         "mean": GeneratorNoise(1.0, 49).rho,
         "se": 0.0,

@@ -200,8 +200,12 @@ def measure_tracker_noise(
     share): then Gaussian noise of ``white_sd`` on every coordinate is the model.
     Otherwise the angle noise beyond the white part is carried back to the points: with
     ``eta = D e_n / h`` (``D`` the difference between neighbouring points, ``h`` the
-    spacing, ``e_n`` the normal displacement), ``C = h^2 D^+ Sigma_eta D^+T``, the
-    minimum-norm solution (no noise that translates the whole skeleton)."""
+    spacing, ``e_n`` the normal displacement), ``C = h^2 D^+ P Sigma_eta P D^+T``, the
+    minimum-norm solution (no noise that translates the whole skeleton), where the
+    centring ``P = I - 11^T / n`` drops the noise that rotates the whole skeleton: it
+    cannot be told from the body's own heading changes (measured on a 2 Hz swim, the
+    rigid-rotation part read 5x its exact value and made the replicates spread 1.4x the
+    estimate's own spread; a rigid rotation does not change the shape)."""
     if xy.shape[1] < 4:
         return None
     rho = frame_correlation(xy if recorded is None else recorded, segments)
@@ -213,8 +217,13 @@ def measure_tracker_noise(
     white = _white_angle_covariance(len(covariance), white_sd, spacing)
     if np.trace(covariance) < WHITE_SHARE * np.trace(white):
         return None
+    # the mean segment angle is the heading, whose own changes leak into its time
+    # differences (a 2 Hz swim at 25 fps reads 5x its rigid-rotation noise): keep only the
+    # noise that bends the skeleton, centred over the segments
+    centre = np.eye(len(covariance)) - 1.0 / len(covariance)
+    bending = centre @ (covariance - white) @ centre
     difference = np.linalg.pinv(np.diff(np.eye(xy.shape[1]), axis=0))
-    position = spacing**2 * difference @ (covariance - white) @ difference.T
+    position = spacing**2 * difference @ bending @ difference.T
     values, vectors = np.linalg.eigh(position)
     position = (vectors * np.clip(values, 0.0, None)) @ vectors.T
     return TrackerNoise(
