@@ -76,6 +76,10 @@ def test_measurement_recovers_correlated_noise_on_a_crawl(clean):
     assert model is not None
     assert model.rho == pytest.approx(TRUE_RHO, abs=0.05)
     assert model.angle_variance == pytest.approx(np.mean(truth**2), rel=0.15)
+    # the model bends the skeleton but never rotates it as a whole: the heading's own
+    # changes hide that part of the noise
+    bending = np.diff(np.diff(model.position_covariance, axis=0), axis=1)
+    assert abs(bending.sum()) < 1e-9 * np.trace(bending)
 
 
 def test_independent_noise_is_left_to_the_white_model(clean):
