@@ -34,7 +34,7 @@ method and is not corrected.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -129,10 +129,6 @@ class TrackerNoise:
             noise, _ = lfilter([scale], [1.0, -self.rho], white, axis=0, zi=start)
             out[seg] += noise + rng.normal(0.0, self.white_sd, size=noise.shape)
         return out
-
-    def scaled(self, factor: float) -> TrackerNoise:
-        """The same model with ``factor`` times the correlated position variance."""
-        return replace(self, position_covariance=self.position_covariance * float(factor))
 
 
 def frame_correlation(xy: np.ndarray, segments, body_order: int = BODY_ORDER) -> float:
