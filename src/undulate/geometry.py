@@ -360,7 +360,7 @@ def _compose_rows(start, steps):
 def apply_poses(poses: np.ndarray, body_points: np.ndarray) -> np.ndarray:
     """Map body-frame points ``(frames, points, 2)`` to the lab with poses ``(frames, 3)``."""
     rot = rotation_matrix(poses[:, 2])
-    return np.einsum("fij,fpj->fpi", rot, body_points) + poses[:, None, :2]
+    return np.matmul(body_points, np.swapaxes(rot, -1, -2)) + poses[:, None, :2]
 
 
 def to_body_frame(lab_points: np.ndarray):
@@ -372,8 +372,8 @@ def to_body_frame(lab_points: np.ndarray):
     """
     origin = centroid(lab_points)
     angle = mean_forward_angle(lab_points)
-    rot_t = np.swapaxes(rotation_matrix(angle), -1, -2)
-    body = np.einsum("fij,fpj->fpi", rot_t, lab_points - origin[:, None, :])
+    # x R (row vectors) is R^T x: each frame's points turned by -angle, one batched product
+    body = np.matmul(lab_points - origin[:, None, :], rotation_matrix(angle))
     return body, np.column_stack([origin, angle])
 
 

@@ -35,6 +35,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from .. import geometry
+from .._threads import single_threaded_blas
 from ..errors import InputError, ParameterError
 from ..solver import DragRatioFamily, integrate_poses
 from .preprocess import Prepared, prepare, spread_step
@@ -58,10 +59,16 @@ class _Problem:
     segments: list
     radius_of_gyration: float
     family: DragRatioFamily  # the shapes' systems, split by drag direction, for any K
-    refined: np.ndarray  # (rows, points, 2) recorded body-frame shapes refined along the body
+    refine: int  # segments along the body per recorded segment in the solver's shapes
     row_time: np.ndarray  # (rows,) their times (s)
     lengths: np.ndarray  # (segments,) rows of each segment
     substeps: int  # fine steps per frame interval
+
+    @cached_property
+    def refined(self) -> np.ndarray:
+        """``(rows, points, 2)`` the recorded body-frame shapes refined along the body
+        (m), as the solver sees them (only plots and diagnostics read them)."""
+        return _refine_along_body(self.bodies, self.refine)
 
     @cached_property
     def shapes(self) -> np.ndarray:
@@ -243,8 +250,13 @@ def _spline_operator(n: int, points: int) -> np.ndarray:
 
 def _spline_along_body(shapes: np.ndarray, points: int) -> np.ndarray:
     """Skeletons ``(frames, n, 2)`` resampled to ``points`` points equally spaced in the
-    point index, by cubic splines through the given points (one precomputed operator)."""
-    return np.matmul(_spline_operator(shapes.shape[1], int(points)), shapes)
+    point index, by cubic splines through the given points (one precomputed operator,
+    applied to each coordinate as one matrix product over all frames)."""
+    operator_t = _spline_operator(shapes.shape[1], int(points)).T
+    out = np.empty((shapes.shape[0], operator_t.shape[1], shapes.shape[2]))
+    for axis in range(shapes.shape[2]):  # x, y: two products, not one per frame
+        out[..., axis] = np.ascontiguousarray(shapes[..., axis]) @ operator_t
+    return out
 
 
 def _refine_along_body(shapes: np.ndarray, factor: int) -> np.ndarray:
@@ -290,7 +302,7 @@ def _build(prep: Prepared, window: float, substeps: int, refine: int) -> _Proble
         segments=list(prep.segments),
         radius_of_gyration=prep.body_length / np.sqrt(12.0),
         family=_upsampled_family(prep.t[frames], bodies, lengths, substeps, refine, frames),
-        refined=_refine_along_body(bodies, refine),
+        refine=refine,
         row_time=prep.t[frames],
         lengths=lengths,
         substeps=substeps,
@@ -311,9 +323,12 @@ def _upsampled_family(t, bodies, lengths, substeps, refine, frames) -> DragRatio
 
     bodies = np.ascontiguousarray(geometry.as_curves(bodies, "shapes"), dtype=float)
     i, hl, hr, segment, _ = _hermite_pieces(t, bodies.reshape(len(bodies), -1), lengths)
+    # shapes and both slopes refined in one product (the spline is linear in its data)
+    parts = [x.reshape(-1, *bodies.shape[1:]) for x in (bodies, hl, hr)]
+    edges = np.cumsum([len(x) for x in parts])[:-1]
     y, hl, hr = (
-        np.ascontiguousarray(_refine_along_body(x.reshape(-1, *bodies.shape[1:]), refine))
-        for x in (bodies, hl, hr)
+        np.ascontiguousarray(x)
+        for x in np.split(_refine_along_body(np.concatenate(parts), refine), edges)
     )
     fine_start = substeps * i - segment[i] * (substeps - 1)
     c_par, c_perp = segment_drag(ResistiveMedium.from_K(1.0), y.shape[1] - 1)
@@ -774,6 +789,7 @@ def _calibrate(recording, prep, fit, K_hat, poses, settings, replicates, rng):
     )
 
 
+@single_threaded_blas  # small products between compiled kernels (see undulate._threads)
 def estimate_k(
     recording,
     *,
