@@ -144,7 +144,7 @@ def side_by_side(programs: dict, repeat: int, transient: float) -> dict:
     return report
 
 
-def against_fixed_step(duration: float) -> dict:
+def against_fixed_step(duration: float, transient: float) -> dict:
     """The automatic splitting step against the fixed 1 ms step, water, M = 0.3, agar."""
     from undulate.neuromech import simulate_worm, worm_gait
 
@@ -156,7 +156,7 @@ def against_fixed_step(duration: float) -> dict:
             t0 = time.perf_counter()
             ds = simulate_worm(medium, duration, dt=dt)
             wall = time.perf_counter() - t0
-            runs[label] = (wall / duration, worm_gait(ds, 4.0), ds.attrs["dt"])
+            runs[label] = (wall / duration, worm_gait(ds, transient), ds.attrs["dt"])
         (auto, g, dt), (fixed, g1, _) = runs["auto"], runs["fixed_1ms"]
         report[str(medium)] = {
             "dt_auto_s": dt,
@@ -188,10 +188,15 @@ def main(argv=None):
     for path in programs.values():
         if shutil.which(path) is None and not os.access(path, os.X_OK):
             parser.error(f"not an executable program: {path}")
+    if not programs and args.duration < args.transient + 4.0:
+        parser.error(
+            f"--duration {args.duration:g} leaves under 4 s after the {args.transient:g} s "
+            "transient to measure the gait: give at least --transient + 4"
+        )
     if programs:
         report = side_by_side(programs, args.repeat, args.transient)
     else:
-        report = against_fixed_step(args.duration)
+        report = against_fixed_step(args.duration, args.transient)
     if args.json:
         print(json.dumps(report, indent=2))
         return
