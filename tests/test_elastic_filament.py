@@ -464,3 +464,204 @@ def test_filament_moment_wave_refusals(args, message):
     result = CliRunner().invoke(main, ["filament", *args])
     assert result.exit_code == 2 and message in result.output, result.output
     assert len([ln for ln in result.output.splitlines() if ln.strip()]) == 1
+
+
+# --- the magnetic drive: a magnetised filament in an oscillating field ----------------
+
+B_X = 0.01  # T, along the rest axis
+MN = 4.0  # magnetoelastic number M B_x L^2 / A
+MOMENT = MN * A / (B_X * L**2)  # A m
+B_Y = 0.01 * B_X  # slope about 1e-3: the linear limit
+
+
+def magnetic(sp, field=B_Y, magnet="permanent", segments=64, steps=400, periods=10, **kw):
+    strength = MOMENT if magnet == "permanent" else MOMENT / B_X  # chi B_x = M
+    filament = ElasticFilament(
+        L,
+        A,
+        kw.pop("c_par", C_PAR),
+        C_PERP,
+        drive="magnetic",
+        amplitude=field,
+        frequency=frequency(sp),
+        segments=segments,
+        magnet=magnet,
+        magnetization=strength,
+        static_field=kw.pop("static_field", B_X),
+        **kw,
+    )
+    return filament, filament.beat(periods=periods, steps_per_period=steps)
+
+
+def test_magnetic_closed_form_solves_its_problem():
+    """eta'''' - Mn eta'' + i Sp^4 eta = 0; no moment at either end; the field's end
+    force against the shear force and the tension's share at xi = 1 and, with the head's
+    drag, at xi = 0 (or eta(0) = 0 pinned)."""
+    sp, mn, head = 4.0, 3.0, 0.4
+    xi = np.linspace(0, 1, 9)
+    for tethered in (False, True):
+        h = 0.0 if tethered else head
+
+        def eta(x, j, h=h, tethered=tethered):
+            return theory.filament_magnetic_shape(x, sp, mn, h, tethered, j)
+
+        residual = eta(xi, 4) - mn * eta(xi, 2) + 1j * sp**4 * eta(xi, 0)
+        assert np.abs(residual).max() < 1e-9 * sp**4
+        assert abs(eta(0.0, 2)) < 1e-9 and abs(eta(1.0, 2)) < 1e-9
+        assert abs(eta(1.0, 3) - mn * eta(1.0, 1) - 1j) < 1e-9 * sp**3
+        if tethered:
+            assert abs(eta(0.0, 0)) < 1e-12
+        else:
+            shear = eta(0.0, 3) - mn * eta(0.0, 1) + 1j * head * sp**4 * eta(0.0, 0)
+            assert abs(shear - 1j) < 1e-9 * sp**4
+
+
+@pytest.mark.parametrize("sp", [2.0, 6.0])
+@pytest.mark.parametrize("magnet", ["permanent", "induced"])
+def test_magnetic_swimmer_speed_is_the_second_order_theory(sp, magnet):
+    """With a head, the field's beat swims at ``T / (c_par L + zeta)`` of the closed-form
+    beat (an induced chain as a permanent one of M = chi B_x), free end first. The
+    field aligns the filament in about ``Sp^4 / (24 pi Mn)`` periods (4 at Sp = 6): the
+    run is long enough for that transient to die out."""
+    _, b = magnetic(sp, magnet=magnet, head_drag=HEAD, periods=40)
+    expected = theory.filament_magnetic_speed(
+        L, A, C_PAR, C_PERP, frequency(sp), MOMENT, B_X, B_Y, HEAD
+    )
+    assert expected < 0  # free end first, as Dreyfus et al.'s swimmer
+    assert b.speed == pytest.approx(expected, rel=3e-3)
+    assert abs(b.lateral_speed) < 1e-5 * abs(b.speed)
+    assert b.counters["failed_steps"] == 0
+
+
+def test_pinned_magnetic_filament_thrust_is_the_theory():
+    _, b = magnetic(4.0, tethered=True)
+    expected = theory.filament_magnetic_thrust(
+        L, A, C_PAR, C_PERP, frequency(4.0), MOMENT, B_X, B_Y, tethered=True
+    )
+    assert b.thrust == pytest.approx(expected, rel=3e-3) and b.speed == 0.0
+
+
+def test_magnetic_envelope_is_the_theory():
+    f, b = magnetic(5.0, head_drag=HEAD)
+    shape = theory.filament_magnetic_shape(f.arclength / L, 5.0, MN, HEAD / (C_PERP * L))
+    expected = MOMENT * B_Y * L**3 / A * shape
+    assert np.abs(np.abs(b.amplitude) - np.abs(expected)).max() < 3e-3 * np.abs(expected).max()
+
+
+def test_a_headless_magnetic_filament_cannot_swim():
+    """A uniform field on a uniform filament with no head: the problem is symmetric
+    under s -> L - s (with y -> -y), so no mean motion, at large amplitude too; with a
+    head the same field swims."""
+    _, bare = magnetic(4.0, field=0.5 * B_X, segments=32)
+    _, headed = magnetic(4.0, field=0.5 * B_X, segments=32, head_drag=HEAD)
+    scale = abs(headed.speed)
+    assert scale > 1e-3 * L * frequency(4.0)
+    assert abs(bare.speed) < 1e-9 * scale
+    assert np.abs(bare.frames[..., 1]).max() > 0.02 * L  # it did beat
+
+
+def test_magnetic_speed_grows_as_the_field_squared_and_keeps_its_sign_when_mirrored():
+    _, one = magnetic(4.0, head_drag=HEAD, segments=32)
+    _, two = magnetic(4.0, field=2 * B_Y, head_drag=HEAD, segments=32)
+    _, mirror = magnetic(4.0, field=-B_Y, head_drag=HEAD, segments=32)
+    assert two.speed / one.speed == pytest.approx(4.0, rel=1e-3)
+    assert mirror.speed == pytest.approx(one.speed, rel=1e-9)
+
+
+@pytest.mark.parametrize("magnet", ["permanent", "induced"])
+def test_field_power_equals_dissipation_to_second_order(magnet):
+    mismatch = []
+    for steps in (50, 100, 200):
+        _, b = magnetic(
+            4.0,
+            field=0.3 * B_X,
+            magnet=magnet,
+            segments=32,
+            steps=steps,
+            periods=12,
+            head_drag=HEAD,
+        )
+        mismatch.append(abs(b.power / b.dissipation - 1))
+    assert mismatch[-1] < 3e-5
+    assert mismatch[0] / mismatch[1] > 3 and mismatch[1] / mismatch[2] > 3
+
+
+def test_induced_and_permanent_magnets_part_at_large_field():
+    """At small B_y both beat alike (M = chi B_x); at B_y comparable to B_x the induced
+    chain's nematic energy -(chi/2)(t . B)^2 differs from the polar -M t . B."""
+    _, p_small = magnetic(4.0, head_drag=HEAD, segments=32)
+    _, i_small = magnetic(4.0, magnet="induced", head_drag=HEAD, segments=32)
+    _, p_large = magnetic(4.0, field=B_X, head_drag=HEAD, segments=32)
+    _, i_large = magnetic(4.0, field=B_X, magnet="induced", head_drag=HEAD, segments=32)
+    assert i_small.speed == pytest.approx(p_small.speed, rel=1e-3)
+    assert abs(i_large.speed / p_large.speed - 1) > 0.05
+    assert p_large.counters["failed_steps"] == i_large.counters["failed_steps"] == 0
+
+
+def test_an_aligned_filament_in_a_static_field_stays_straight():
+    """B_y = 0: the field along the filament only pulls it straight (either magnet)."""
+    for magnet in ("permanent", "induced"):
+        f, b = magnetic(4.0, field=0.0, magnet=magnet, segments=16, periods=3)
+        assert np.abs(b.frames[..., 1]).max() == 0.0
+        assert abs(b.speed) < 1e-9 * L * f.frequency
+
+
+def test_magnetic_drive_converges_in_segments():
+    target = theory.filament_magnetic_speed(
+        L, A, C_PAR, C_PERP, frequency(6.0), MOMENT, B_X, B_Y, HEAD
+    )
+    got = [
+        magnetic(6.0, segments=n, steps=800, head_drag=HEAD, periods=40)[1].speed
+        for n in (16, 32, 64)
+    ]
+    err = [abs(v / target - 1) for v in got]
+    assert err[0] / err[1] > 3 and err[1] / err[2] > 2.5, err
+
+
+def test_filament_command_magnetic_swimmer_and_pin():
+    """``--drive magnetic``: a head swims free end first beside the theory, with the
+    magnetoelastic number; pinned, the thrust on the pin beside its theory; headless, a
+    warning that it cannot swim."""
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+    from undulate.summary import missing_units
+
+    base = ["filament", "--drive", "magnetic", "--amplitude", "5e-4", "--segments", "48"]
+    base += ["--periods", "8", "--frequency", "10", "--json"]
+    printed = CliRunner().invoke(main, [*base, "--head-radius", "3e-6"])
+    assert printed.exit_code == 0, printed.output
+    out = json.loads(printed.stdout)
+    assert missing_units(out) == [] and out["warnings"] == []
+    assert out["speed"] < 0 and out["speed"] == pytest.approx(out["theory_speed"], rel=1e-2)
+    assert out["magnetoelastic_number"] == pytest.approx(5.0)
+    assert out["units"]["amplitude"] == "T" and out["units"]["magnetization"] == "A m"
+    assert abs(out["energy_balance_error"]) < 1e-3
+    pinned = CliRunner().invoke(main, [*base, "--tethered", "--magnet", "induced"])
+    pin = json.loads(pinned.stdout)
+    assert pin["thrust"] == pytest.approx(pin["theory_thrust"], rel=1e-2)
+    assert pin["units"]["magnetization"] == "A m/T"
+    bare = json.loads(CliRunner().invoke(main, base).stdout)
+    assert any("cannot swim" in w for w in bare["warnings"])
+    assert abs(bare["speed"]) < 1e-6 * abs(out["speed"])
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--static-field", "0.1"], "--static-field"),
+        (["--magnet", "induced"], "--magnet"),
+        (["--drive", "magnetic", "--amplitude", "1"], "above 10 --static-field"),
+        (["--drive", "magnetic", "--magnetization", "-1"], "--magnetization"),
+    ],
+)
+def test_filament_magnetic_refusals(args, message):
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    result = CliRunner().invoke(main, ["filament", *args])
+    assert result.exit_code == 2 and message in result.output, result.output
+    assert len([ln for ln in result.output.splitlines() if ln.strip()]) == 1

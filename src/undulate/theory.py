@@ -902,6 +902,177 @@ def filament_moment_wave_speed(
     return thrust / (float(c_par) * L + float(head_drag))
 
 
+# --- magnetic filaments ---------------------------------------------------------------
+
+
+def filament_magnetic_coefficients(
+    sperm_number: float, magnetoelastic_number: float, head: float = 0.0, tethered: bool = False
+):
+    """Closed-form small-amplitude beat of a magnetised filament in an oscillating field.
+
+    A filament with a moment M per length along its tangent (A m) in a uniform field
+    ``B = (B_x, B_y sin(omega t))`` has the energy ``-M int t . B ds``; to second order in
+    the slope ``y_x`` that is a uniform tension ``M B_x`` (the static field pulls the
+    ends apart) and the end forces ``-+M B_y(t)`` across the axis, so that at small
+    amplitude, in the frame of the rest axis (x from 0 to L)::
+
+        c_perp y_t = -A y_xxxx + M B_x y_xx,
+        A y_xx = 0 at both ends,   -A y_xxx + M B_x y_x - M B_y = 0 at x = L,
+        A y_xxx - M B_x y_x + M B_y + zeta y_t = 0 at x = 0 (a point head of drag zeta),
+
+    or ``y(0) = 0`` (pinned, angle free). A superparamagnetic chain (moment ``chi (t . B)
+    t``) beats the same at this order with ``M = chi B_x``. With ``y = (M B_y L^3 / A)
+    Re[eta(x / L) e^{i omega t}]`` (``B_y sin(omega t) = Re[-i B_y e^{i omega t}]``), the
+    sperm number ``Sp = L (c_perp omega / A)^(1/4)`` and the magnetoelastic number ``Mn = M
+    B_x L^2 / A``, with primes d/dxi::
+
+        eta'''' - Mn eta'' + i Sp^4 eta = 0,
+        eta''(0) = eta''(1) = 0,   eta'''(1) - Mn eta'(1) = i,
+        eta'''(0) - Mn eta'(0) + i head Sp^4 eta(0) = i   (or eta(0) = 0),
+
+    solved by four exponentials ``exp(mu_n (xi - xi_n))``, ``mu^2 = (Mn +- sqrt(Mn^2 - 4 i
+    Sp^4)) / 2`` (our derivation; the balance of Roper et al. 2006, who write it for the
+    induced chain of Dreyfus et al. 2005). Without a head the beat is symmetric about the
+    middle and the filament cannot swim.
+
+    Parameters
+    ----------
+    sperm_number : float
+        Sp (1).
+    magnetoelastic_number : float
+        Mn = M B_x L^2 / A (1, >= 0).
+    head : float
+        ``zeta / (c_perp L)`` (1), free filament only.
+    tethered : bool
+        Pin x = 0 instead of a free end with a head.
+
+    Returns
+    -------
+    coefficients, rates, shifts : numpy.ndarray
+        ``(4,)`` each: ``eta = sum a_n exp(r_n (xi - s_n))`` (the beat scales with ``M
+        B_y L^3 / A``, m).
+
+    References
+    ----------
+    Dreyfus, R. et al. (2005). Microscopic artificial swimmers. Nature 437, 862-865.
+    Roper, M. et al. (2006). On the dynamics of magnetically driven elastic filaments.
+    J. Fluid Mech. 554, 167-190.
+    """
+    sp = require_positive("sperm number", sperm_number)
+    mn = float(magnetoelastic_number)
+    if not (np.isfinite(mn) and mn >= 0):
+        raise ParameterError(f"magnetoelastic number must be finite and >= 0, got {mn!r}")
+    root = np.sqrt(complex(mn * mn, -4.0 * sp**4))
+    squares = np.array([(mn + root) / 2, (mn - root) / 2])
+    mu = np.concatenate([np.sqrt(squares), -np.sqrt(squares)])
+    shift = (mu.real > 0).astype(float)
+    at0 = np.exp(-mu * shift)
+    at1 = np.exp(mu * (1 - shift))
+    rows = np.empty((4, 4), dtype=complex)
+    rhs = np.array([0.0, 1j, 0.0, 1j])
+    rows[0] = mu**2 * at0
+    if tethered:
+        rows[1], rhs[1] = at0, 0.0
+    else:
+        rows[1] = (mu**3 - mn * mu + 1j * head * sp**4) * at0
+    rows[2] = mu**2 * at1
+    rows[3] = (mu**3 - mn * mu) * at1
+    return np.linalg.solve(rows, rhs), mu, shift
+
+
+def filament_magnetic_shape(
+    xi, sperm_number, magnetoelastic_number, head=0.0, tethered=False, derivative: int = 0
+):
+    """``d^j eta / d xi^j`` of :func:`filament_magnetic_coefficients` at ``xi = x / L``:
+    the beat is ``y = (M B_y L^3 / A) Re[eta e^{i omega t}]``."""
+    a, r, s = filament_magnetic_coefficients(sperm_number, magnetoelastic_number, head, tethered)
+    xi = np.asarray(xi, dtype=float)[..., None]
+    return np.sum(a * r**derivative * np.exp(r * (xi - s)), axis=-1)
+
+
+def filament_magnetic_thrust_coefficient(
+    sperm_number, magnetoelastic_number, head=0.0, tethered=False
+) -> float:
+    """``Phi_B = Sp^4 / 2 int_0^1 Im(eta conj(eta')) dxi`` (1) of the beat of
+    :func:`filament_magnetic_coefficients`: the mean thrust is ``T = (1 - c_par /
+    c_perp) (M B_y L)^2 / A Phi_B`` (the axial force of
+    :func:`filament_linear_thrust_coefficient`, here from the field's beat)."""
+    a, r, s = filament_magnetic_coefficients(sperm_number, magnetoelastic_number, head, tethered)
+    return float(sperm_number**4 / 2 * _exponential_sum_integral(a, r, s).imag)
+
+
+def filament_magnetic_thrust(
+    length,
+    bending_stiffness,
+    c_par,
+    c_perp,
+    frequency,
+    moment,
+    static_field,
+    field_amplitude,
+    head_drag=0.0,
+    tethered=False,
+) -> float:
+    """Small-amplitude mean thrust (N) of a magnetised filament in the field ``(B_x, B_y
+    sin(omega t))``: ``T = (1 - c_par / c_perp) (M B_y L)^2 / A Phi_B``
+    (:func:`filament_magnetic_thrust_coefficient`), the force of the fluid along -x that
+    its beat feels (for a pinned filament the mean force on the pin).
+
+    Parameters
+    ----------
+    length, bending_stiffness : float
+        L (m), A (N m^2).
+    c_par, c_perp : float
+        Local drag (Pa s).
+    frequency : float
+        f (Hz) of the oscillating field.
+    moment : float
+        M (A m), or ``chi B_x`` for an induced magnet.
+    static_field, field_amplitude : float
+        B_x and B_y (T).
+    head_drag : float
+        zeta (N s/m) of a point head at x = 0 (free filament).
+    tethered : bool
+        x = 0 pinned instead.
+    """
+    L, A, cn, sp, head = _moment_wave_numbers(
+        length, bending_stiffness, c_perp, frequency, head_drag
+    )
+    mn = float(moment) * float(static_field) * L**2 / A
+    phi = filament_magnetic_thrust_coefficient(sp, mn, head, tethered)
+    return (1 - float(c_par) / cn) * (float(moment) * float(field_amplitude) * L) ** 2 / A * phi
+
+
+def filament_magnetic_speed(
+    length,
+    bending_stiffness,
+    c_par,
+    c_perp,
+    frequency,
+    moment,
+    static_field,
+    field_amplitude,
+    head_drag,
+) -> float:
+    """Small-amplitude swimming speed (m/s, positive towards x = 0, head first) of the
+    free magnetised filament of :func:`filament_magnetic_thrust` with a head of drag
+    ``head_drag`` (N s/m): ``U = T / (c_par L + zeta)`` (the force balance of
+    :func:`filament_moment_wave_speed`). A negative speed is a swimmer that goes free
+    end first, as Dreyfus et al.'s did."""
+    thrust = filament_magnetic_thrust(
+        length,
+        bending_stiffness,
+        c_par,
+        c_perp,
+        frequency,
+        moment,
+        static_field,
+        field_amplitude,
+        head_drag,
+    )
+    return thrust / (float(c_par) * float(length) + float(head_drag))
+
+
 def sawtooth_speed_ratio(angle, K):
     """Swimming speed over wave speed of Lighthill's infinite sawtooth flagellum (linear RFT).
 

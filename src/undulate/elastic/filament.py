@@ -19,6 +19,15 @@ The filament lies along +x at rest, the driven end (s = 0) at the origin held in
   anywhere. The filament is free (force- and torque-free, a swimmer), with a point head
   of Stokes drag ``6 pi mu R`` at s = 0 if ``head_drag`` > 0, or pinned at s = 0
   (``tethered``: position held, angle free).
+- ``magnetic``: a magnetised filament in a uniform field ``B(t) = (B_x, B_y sin(omega
+  t))`` (T): a static field along the rest axis and an oscillating one across it (the
+  artificial flagellum of Dreyfus et al. 2005), free with a head or pinned as the moment
+  wave. The filament carries either a permanent moment M per length along its tangent
+  (``magnet="permanent"``, A m; energy ``-M t . B`` per length) or the moment that the
+  field induces in a chain of superparamagnetic beads (``magnet="induced"``, ``chi (t .
+  B) t`` per length, chi in A m / T; energy ``-(chi / 2)(t . B)^2``, the same for t and
+  -t). At small ``B_y`` both beat as the same linear problem with ``M = chi B_x``
+  (:func:`undulate.theory.filament_magnetic_coefficients`).
 
 The thrust is the time-mean force of the fluid on the filament along its rest axis,
 positive towards the driven end (-x): a filament that pushes fluid towards its free end
@@ -40,7 +49,11 @@ from ..errors import ParameterError, require_positive
 from ..theory import FILAMENT_DRIVES
 
 #: Every drive of :class:`ElasticFilament`.
-DRIVES = (*FILAMENT_DRIVES, "moment-wave")
+DRIVES = (*FILAMENT_DRIVES, "moment-wave", "magnetic")
+#: The free drives (every node an unknown): a swimmer with a head, or pinned.
+FREE_DRIVES = ("moment-wave", "magnetic")
+#: How a magnetic filament is magnetised (module docstring).
+MAGNETS = ("permanent", "induced")
 
 
 @dataclass(frozen=True)
@@ -55,6 +68,7 @@ class FilamentBeat:
         amplitude: complex beat ``Y_i`` of every node (m): ``y_i(t) ~ Re[Y_i e^{i w t}]``.
         arclength: the nodes' arclength (m).
         thrust_previous: the same mean over the period before (N), to judge periodicity.
+        speed_previous: the free swimmer's speed over the period before (m/s), likewise.
         counters: steps, Newton iterations (total, max, mean), failed steps, the largest
             final force residual and length error (relative, see the kernels).
         frames: positions ``(steps_per_period, N + 1, 2)`` over the last period (m).
@@ -82,6 +96,7 @@ class FilamentBeat:
     rotation: float = 0.0
     axis: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0]), repr=False)
     start: np.ndarray | None = field(default=None, repr=False)
+    speed_previous: float = 0.0
 
     @property
     def envelope(self) -> np.ndarray:
@@ -118,11 +133,13 @@ class ElasticFilament:
     c_par, c_perp : float
         Drag per unit length per unit speed along and across the tangent (Pa s); or give
         ``medium`` (a :class:`~undulate.media.ResistiveMedium`) instead.
-    drive : {"angle", "transverse", "moment-wave"}
-        The condition at the driven end, or the internal moment wave (module docstring).
+    drive : {"angle", "transverse", "moment-wave", "magnetic"}
+        The condition at the driven end, the internal moment wave or the magnetic field
+        (module docstring).
     amplitude : float
         theta0 (rad) for the angle drive, a (m) for the transverse drive, m0 (N m) for
-        the moment wave (a negative one is the mirror beat).
+        the moment wave, the oscillating field B_y (T) for the magnetic drive (a
+        negative one is the mirror beat).
     frequency : float
         f (Hz), ``omega = 2 pi f``.
     segments : int
@@ -139,8 +156,15 @@ class ElasticFilament:
         Moment wave only: Stokes drag ``zeta`` (N s/m) of a point head at s = 0, e.g.
         ``6 pi mu R`` (:func:`undulate.theory.stokes_drag_coefficient`); 0 for none.
     tethered : bool or None
-        Moment wave only: hold s = 0 at the origin (angle free). The angle and transverse
-        drives are always tethered; None means tethered for them, free for the wave.
+        Moment wave and magnetic drive: hold s = 0 at the origin (angle free). The angle
+        and transverse drives are always tethered; None means tethered for them, free
+        for the others.
+    magnet : {"permanent", "induced"}
+        Magnetic drive: how the filament is magnetised (module docstring).
+    magnetization : float
+        Magnetic drive: M (A m) of a permanent magnet, chi (A m / T) of an induced one.
+    static_field : float
+        Magnetic drive: B_x (T), the field along the rest axis (>= 0).
     """
 
     def __init__(
@@ -160,6 +184,9 @@ class ElasticFilament:
         waves: float = 1.0,
         head_drag: float = 0.0,
         tethered: bool | None = None,
+        magnet: str = "permanent",
+        magnetization: float = 0.0,
+        static_field: float = 0.0,
     ):
         if medium is not None:
             if c_par is not None or c_perp is not None:
@@ -169,7 +196,7 @@ class ElasticFilament:
             raise ParameterError("give c_par and c_perp (Pa s) or a medium")
         if drive not in DRIVES:
             raise ParameterError(f"drive must be one of {DRIVES}, got {drive!r}")
-        wave = drive == "moment-wave"
+        wave = drive in FREE_DRIVES
         if tethered is None:
             tethered = not wave
         if not wave and (not tethered or head_drag):
@@ -180,6 +207,7 @@ class ElasticFilament:
             raise ParameterError("a tethered filament has no head: give one of the two")
         if not (np.isfinite(waves) and np.isfinite(head_drag) and head_drag >= 0):
             raise ParameterError("waves must be finite and head_drag finite and >= 0")
+        self._set_magnet(drive, magnet, magnetization, static_field)
         self.tethered = bool(tethered)
         self.waves = float(waves)
         self.head_drag = float(head_drag)
@@ -199,6 +227,17 @@ class ElasticFilament:
         self.max_iterations = int(max_iterations)
         self.reset()
 
+    def _set_magnet(self, drive, magnet, magnetization, static_field) -> None:
+        if magnet not in MAGNETS:
+            raise ParameterError(f"magnet must be one of {MAGNETS}, got {magnet!r}")
+        if drive == "magnetic":
+            require_positive("magnetization", magnetization)
+            if not (np.isfinite(static_field) and static_field >= 0):
+                raise ParameterError(f"static field must be finite and >= 0, got {static_field!r}")
+        self.magnet = magnet
+        self.magnetization = float(magnetization) if drive == "magnetic" else 0.0
+        self.static_field = float(static_field) if drive == "magnetic" else 0.0
+
     # --- derived numbers ---------------------------------------------------------
     @property
     def omega(self) -> float:
@@ -215,6 +254,20 @@ class ElasticFilament:
         """``c_perp h^4 / A`` (s): the relaxation time of one segment, the stiffness
         that the implicit step absorbs (explicit steps would need dt below about it)."""
         return self.c_perp * (self.length / self.segments) ** 4 / self.bending_stiffness
+
+    @property
+    def effective_moment(self) -> float:
+        """The moment per length that the small-amplitude beat sees (A m): M
+        (permanent), ``chi B_x`` (induced)."""
+        if self.magnet == "induced":
+            return self.magnetization * self.static_field
+        return self.magnetization
+
+    @property
+    def magnetoelastic_number(self) -> float:
+        """``Mn = M B_x L^2 / A`` (1, with ``M = chi B_x`` for an induced magnet): the
+        static field's aligning couple over the bending stiffness (Roper et al. 2006)."""
+        return self.effective_moment * self.static_field * self.length**2 / self.bending_stiffness
 
     @property
     def wavenumber(self) -> float:
@@ -252,7 +305,13 @@ class ElasticFilament:
         dt = require_positive("time step", dt)
         diag = np.empty((steps, kernels.DIAGNOSTICS))
         frames = np.empty((steps // stride if stride else 0, self.segments + 1, 2))
-        if self.drive == "moment-wave":
+        if self.drive in FREE_DRIVES:
+            magnetic = self.drive == "magnetic"
+            kind = kernels.NOT_MAGNETIC
+            if magnetic:
+                kind = kernels.PERMANENT if self.magnet == "permanent" else kernels.INDUCED
+            by = self.amplitude if magnetic else 0.0
+            field = (int(kind), self.magnetization, self.static_field, by)
             failed = kernels.run_steps_free(
                 self.positions,
                 self.previous,
@@ -261,7 +320,7 @@ class ElasticFilament:
                 dt,
                 steps,
                 self.steps_taken == 0,
-                self.amplitude,
+                0.0 if magnetic else self.amplitude,
                 self.wavenumber,
                 self.omega,
                 self.bending_stiffness,
@@ -269,6 +328,7 @@ class ElasticFilament:
                 self.c_perp,
                 self.head_drag,
                 self.tethered,
+                field,
                 self.tolerance,
                 self.max_iterations,
                 diag,
@@ -332,6 +392,7 @@ class ElasticFilament:
         self.reset()
         dt = 1.0 / (self.frequency * steps_per_period)
         self.step(dt, (periods - 2) * steps_per_period) if periods > 2 else None
+        earlier = self.positions.copy()
         before, _ = self.step(dt, steps_per_period)
         start = self.positions.copy()
         diag, frames = self.step(dt, steps_per_period, stride=1)
@@ -345,7 +406,9 @@ class ElasticFilament:
             axis, normal = np.array([1.0, 0.0]), np.array([0.0, 1.0])
         amplitude = 2.0 * np.mean((frames @ normal) * phase[:, None], axis=0)
         shift = self.centroid(frames[-1]) - self.centroid(start)
-        shift = shift * 0.0 if self.tethered else shift
+        shift_before = self.centroid(start) - self.centroid(earlier)
+        if self.tethered:
+            shift, shift_before = shift * 0.0, shift_before * 0.0
         period = 1.0 / self.frequency
         c0, c1 = start[-1] - start[0], chord[-1]
         rotation = float(np.arctan2(c0[0] * c1[1] - c0[1] * c1[0], c0 @ c1))
@@ -369,6 +432,7 @@ class ElasticFilament:
             rotation=rotation,
             axis=axis,
             start=start,
+            speed_previous=float(-(shift_before @ axis) / period),
         )
 
     def centroid(self, positions) -> np.ndarray:

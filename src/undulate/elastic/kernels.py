@@ -377,8 +377,25 @@ def run_steps(
 #
 # **Pin.** ``pinned`` holds node 0 at the origin (its rows become ``S (r_0 - 0) = 0``),
 # the angle there free.
+#
+# **Magnetic field.** A uniform field B(t) acts on a magnetised filament through the
+# energy of its segments' moments, per segment ``e_j = r_{j+1} - r_j`` (length h):
+#
+# - ``PERMANENT``: a moment ``M`` per length along the tangent (A m), ``E_m = -M sum_j
+#   e_j . B = -M (r_N - r_0) . B``: a force ``M B`` on the far end and ``-M B`` on node 0,
+#   a couple that turns the filament towards B; no Hessian;
+# - ``INDUCED``: a superparamagnetic chain (Dreyfus et al. 2005) magnetised along its
+#   tangent by the field's tangential part, ``m = chi (t . B) t`` per length
+#   (``chi`` in A m / T), ``E_m = -(chi / 2h) sum_j (e_j . B)^2``: nematic (t and -t
+#   alike), force ``+-(chi / h)(e_j . B) B`` on the segment's ends, Hessian ``-+(chi /
+#   h) B B^T`` in its node blocks.
+#
+# The field's power is ``-sum_i v_i . dE_m/dr_i`` (the torque on the moving filament),
+# which averages to the dissipation over a periodic beat as the motors' power does.
 
 MOMENT_WAVE = 2
+#: Magnetisation of the filament (:func:`magnetic_force`).
+NOT_MAGNETIC, PERMANENT, INDUCED = 0, 1, 2
 
 
 @njit(cache=True)
@@ -410,21 +427,39 @@ def active_force(r, m, h, out):
 
 
 @njit(cache=True)
-def motor_power(r, v, m, h):
-    """``sum m_i dchi_i/dt`` (W) at positions r, velocities v."""
+def magnetic_force(r, kind, strength, bx, by, h, out):
+    """Add ``dE_m/dr`` of the field ``(bx, by)`` (T) to ``out`` (every node), for a
+    filament magnetised as ``kind`` with ``strength`` M (A m, permanent) or chi (A m / T,
+    induced); see the comment above :data:`PERMANENT`."""
     n = r.shape[0] - 1
-    p = 0.0
-    for i in range(1, n):
-        ax = r[i, 0] - r[i - 1, 0]
-        ay = r[i, 1] - r[i - 1, 1]
-        bx = r[i + 1, 0] - r[i, 0]
-        by = r[i + 1, 1] - r[i, 1]
-        dax = v[i, 0] - v[i - 1, 0]
-        day = v[i, 1] - v[i - 1, 1]
-        dbx = v[i + 1, 0] - v[i, 0]
-        dby = v[i + 1, 1] - v[i, 1]
-        p += m[i] * (dax * by + ax * dby - day * bx - ay * dbx) / (h * h)
-    return p
+    if kind == PERMANENT:
+        out[0, 0] += strength * bx
+        out[0, 1] += strength * by
+        out[n, 0] -= strength * bx
+        out[n, 1] -= strength * by
+    elif kind == INDUCED:
+        for j in range(n):
+            along = (r[j + 1, 0] - r[j, 0]) * bx + (r[j + 1, 1] - r[j, 1]) * by
+            c = strength * along / h
+            out[j, 0] += c * bx
+            out[j, 1] += c * by
+            out[j + 1, 0] -= c * bx
+            out[j + 1, 1] -= c * by
+
+
+@njit(cache=True)
+def _add_induced_hessian(band, n, strength, bx, by, h):
+    """The Hessian of the induced magnetic energy: ``-(chi / h) B B^T`` on each
+    segment's (j, j) and (j + 1, j + 1) node blocks, ``+(chi / h) B B^T`` between them."""
+    field = (bx, by)
+    for j in range(n):
+        for a in range(2):
+            for b in range(2):
+                value = strength * field[a] * field[b] / h
+                _add(band, 3 * j + a, 3 * j + b, -value)
+                _add(band, 3 * (j + 1) + a, 3 * (j + 1) + b, -value)
+                _add(band, 3 * j + a, 3 * (j + 1) + b, value)
+                _add(band, 3 * (j + 1) + a, 3 * j + b, value)
 
 
 @njit(cache=True)
@@ -436,13 +471,18 @@ def _add_block_j(band, p, q, value):
 
 @njit(cache=True)
 def assemble_free(
-    r, mu, C, w, zeta, alpha, base, dt, k, m, h, S, pinned, band, rhs, elastic, active
+    r, mu, C, w, zeta, alpha, base, dt, k, m, field, h, S, pinned, band, rhs, elastic, active
 ):
-    """Residual (negated) and banded Jacobian with every node an unknown (layout above)."""
+    """Residual (negated) and banded Jacobian with every node an unknown (layout above);
+    ``field = (kind, strength, bx, by)`` the magnetisation and the field now."""
     n = r.shape[0] - 1
     band[:, :] = 0.0
     bending_force(r, k, False, 0.0, h, elastic)
     active_force(r, m, h, active)
+    kind, strength, bx, by = field
+    magnetic_force(r, kind, strength, bx, by, h, active)
+    if kind == INDUCED:
+        _add_induced_hessian(band, n, strength, bx, by, h)
     for i in range(n + 1):
         row = 3 * i
         vx = (alpha * r[i, 0] - base[i, 0]) / dt
@@ -526,6 +566,7 @@ def run_steps_free(
     c_perp,
     zeta,
     pinned,
+    magnet,
     tol,
     max_iter,
     diag,
@@ -533,10 +574,13 @@ def run_steps_free(
     stride,
 ):
     """Advance a filament with every node free (or node 0 pinned) under the internal
-    moment wave ``m(s, t) = moment sin(wavenumber s - omega t)`` (N m), a head of drag
-    ``zeta`` (N s/m) on node 0. As :func:`run_steps`, with ``diag`` columns: the force of
-    the fluid on filament and head (x, y; N), the motors' power (W), the dissipation in
-    the filament and head (W), Newton iterations, residual, length error."""
+    moment wave ``m(s, t) = moment sin(wavenumber s - omega t)`` (N m) and the magnetic
+    field ``B(t) = (bx, by sin(omega t))`` (T) on a filament magnetised as ``kind`` with
+    ``strength``, ``magnet = (kind, strength, bx, by)`` (:data:`NOT_MAGNETIC`: no field),
+    a head of drag ``zeta`` (N s/m) on node 0. As :func:`run_steps`, with ``diag``
+    columns: the force of the fluid on filament and head (x, y; N), the power of the
+    motors and the field (W), the dissipation in the filament and head (W), Newton
+    iterations, residual, length error."""
     n = r.shape[0] - 1
     h, k, w = _discretisation(r, bending_stiffness)
     C = np.empty((n + 1, 2, 2))
@@ -557,6 +601,7 @@ def run_steps_free(
         _predict(r, r_prev, bdf2, guess, base)
         drag_tensors(guess, c_par, c_perp, C)
         active_moments(n, h, moment, wavenumber, omega, t, m)
+        field = (magnet[0], magnet[1], magnet[2], magnet[3] * np.sin(omega * t))
         if pinned:
             guess[0, 0] = 0.0
             guess[0, 1] = 0.0
@@ -576,6 +621,7 @@ def run_steps_free(
                 dt,
                 k,
                 m,
+                field,
                 h,
                 S,
                 pinned,
@@ -614,7 +660,11 @@ def run_steps_free(
             fx -= gx
             fy -= gy
             dissipation += gx * vx + gy * vy
-        power = motor_power(guess, vel, m, h)
+        # the power of the motors and the field: -sum v . dE_active/dr, which is the
+        # motors' sum m_i dchi_i/dt plus the field's torque on the moving filament
+        power = 0.0
+        for i in range(n + 1):
+            power -= vel[i, 0] * active[i, 0] + vel[i, 1] * active[i, 1]
         _record(diag, step, fx, fy, power, dissipation, iterations, force_res, length_res)
         _accept(r, r_prev, guess, frames, stride, step)
     return failures

@@ -1,6 +1,6 @@
-"""``filament``: an elastic filament driven at one end (tethered) or by an internal moment
-wave (free, with a head, or tethered), its beat from mechanics, beside the closed-form
-small-amplitude theory."""
+"""``filament``: an elastic filament driven at one end (tethered), by an internal moment
+wave or by an oscillating magnetic field (free, with a head, or tethered), its beat from
+mechanics, beside the closed-form small-amplitude theory."""
 
 from __future__ import annotations
 
@@ -53,7 +53,10 @@ UNITS = {
     "bending_stiffness": "N m2",
     "c_par": "Pa s",
     "c_perp": "Pa s",
-    "amplitude": "rad | m | N m (angle | transverse | moment-wave)",
+    "amplitude": "rad | m | N m | T (angle | transverse | moment-wave | magnetic)",
+    "magnetization": "A m | A m/T (permanent | induced)",
+    "static_field": "T",
+    "magnetoelastic_number": "1",
     "frequency": "Hz",
     "segments": "1",
     "counters": "1",
@@ -86,21 +89,25 @@ PARAMS = (
     ),
     Param(
         "drive",
-        Choice(("angle", "transverse", "moment-wave")),
+        Choice(("angle", "transverse", "moment-wave", "magnetic")),
         "angle",
         "angle: y(0) = 0, tangent angle theta0 sin(wt) at s = 0 (clamped); transverse: "
         "y(0) = a sin(wt), no moment at s = 0 (both tethered: the driven end held, the "
         "other free); moment-wave: an internal active moment m0 sin(k s - wt) along the "
-        "filament, no angle imposed (free, with --head-radius, or --tethered).",
+        "filament, no angle imposed; magnetic: a magnetised filament in the field (B_x, "
+        "B_y sin(wt)), B_x = --static-field along the rest axis, B_y = --amplitude (the "
+        "artificial flagellum of Dreyfus et al. 2005). The last two are free (with "
+        "--head-radius) or --tethered.",
     ),
     Param(
         "amplitude",
         Number(low=0, low_open=True, high=1e3),
         None,
         "theta0 (rad, at most 1.5) for --drive angle, a (m, at most L) for --drive "
-        "transverse, m0 (N m, at most 20 A / L) for --drive moment-wave.  [default: "
-        "0.3 rad, 0.1 L or 2 A / L]",
-        unit="rad | m | N m",
+        "transverse, m0 (N m, at most 20 A / L) for --drive moment-wave, the "
+        "oscillating field B_y (T, at most 10 B_x) for --drive magnetic.  [default: "
+        "0.3 rad, 0.1 L, 2 A / L or B_x / 2]",
+        unit="rad | m | N m | T",
         show_default=False,
     ),
     Param(
@@ -133,6 +140,31 @@ PARAMS = (
         "--drive moment-wave: hold s = 0 at the origin (angle free) instead of a free "
         "swimmer (the angle and transverse drives are always tethered).",
     ),
+    Param(
+        "magnet",
+        Choice(("permanent", "induced")),
+        "permanent",
+        "--drive magnetic: a permanent moment M per length along the tangent (energy "
+        "-M t.B), or the moment chi (t.B) t that the field induces in a chain of "
+        "superparamagnetic beads (energy -(chi/2)(t.B)^2, Dreyfus et al.'s filament).",
+    ),
+    Param(
+        "magnetization",
+        Number(low=0, low_open=True, high=1e3),
+        None,
+        "--drive magnetic: M (A m) of a permanent magnet, chi (A m/T) of an induced one.  "
+        "[default: the value giving the magnetoelastic number M B_x L^2 / A = 5, M = chi "
+        "B_x]",
+        unit="A m | A m/T",
+        show_default=False,
+    ),
+    Param(
+        "static_field",
+        Number(low=0, low_open=True, high=10.0),
+        0.01,
+        "--drive magnetic: B_x (T), the static field along the rest axis that aligns the filament.",
+        unit="T",
+    ),
     Param("frequency", FREQUENCY, 30.0, "Drive frequency (Hz).", unit="Hz"),
     Param(
         "segments",
@@ -162,6 +194,14 @@ APPLIES = (
             "angle": (),
             "transverse": (),
             "moment-wave": ("waves", "head_radius", "viscosity", "tethered"),
+            "magnetic": (
+                "magnet",
+                "magnetization",
+                "static_field",
+                "head_radius",
+                "viscosity",
+                "tethered",
+            ),
         },
     ),
 )
@@ -182,21 +222,14 @@ def filament(o: Options) -> TaskResult:
 
     L, drive = o["length"], o["drive"]
     A = o["bending_stiffness"]
-    wave = drive == "moment-wave"
+    wave = drive in ("moment-wave", "magnetic")
     amplitude = o["amplitude"]
+    bx = o["static_field"]
     if amplitude is None:
-        amplitude = {"angle": 0.3, "transverse": 0.1 * L, "moment-wave": 2 * A / L}[drive]
-    if drive == "angle" and amplitude > 1.5:
-        raise ParameterError(f"--amplitude {amplitude:g} rad is above 1.5 for --drive angle")
-    if drive == "transverse" and amplitude > L:
-        raise ParameterError(
-            f"--amplitude {amplitude:g} m is above --length {L:g} m for --drive transverse"
+        amplitude = {"angle": 0.3, "transverse": 0.1 * L, "moment-wave": 2 * A / L}.get(
+            drive, bx / 2
         )
-    if wave and amplitude > 20 * A / L:
-        raise ParameterError(
-            f"--amplitude {amplitude:g} N m is above 20 A / L = {20 * A / L:.3g} N m for "
-            "--drive moment-wave"
-        )
+    _check_amplitude(drive, amplitude, L, A, bx)
     tethered = o["tethered"] or not wave
     if o["tethered"] and o["head_radius"] > 0:
         raise ParameterError("--head-radius does not apply with --tethered (no head)")
@@ -217,28 +250,40 @@ def filament(o: Options) -> TaskResult:
         waves=o["waves"],
         head_drag=zeta,
         tethered=tethered,
+        **_magnet_options(o, L, A),
     )
     b = f.beat(periods=o["periods"], steps_per_period=o["steps_per_period"])
     summary, warnings = _beat_summary(f, b, amplitude)
     if wave:
-        summary.update(_moment_wave_summary(f, b, o, amplitude))
+        summary.update(_free_drive_summary(f, b, o, amplitude))
     else:
         lin = theory.filament_linear_thrust(
             L, f.bending_stiffness, f.c_par, f.c_perp, f.frequency, drive, amplitude
         )
         summary["theory_thrust"] = lin
         summary["thrust_over_theory"] = b.thrust / lin if lin != 0 else None
+    if drive == "magnetic" and not tethered and zeta == 0:
+        warnings.append(
+            "a uniform field on a filament with no head is symmetric end for end: it "
+            "beats but cannot swim (give --head-radius)"
+        )
     _theory_beat(summary, f, amplitude)
     slope = amplitude if drive == "angle" else amplitude * max(f.sperm_number, 1.0) / L
-    if wave:
+    if drive == "moment-wave":
         slope = amplitude * L / A / max(1.0, 2 * np.pi * abs(f.waves))
+    if drive == "magnetic":  # the beat's own largest slope |dY/ds|
+        slope = float(np.abs(np.diff(b.amplitude)).max() * f.segments / L)
     if slope > 0.1:
         warnings.append(
             f"slope about {slope:.2g}: the theory_ values are the small-amplitude limit "
             "(the nonlinear correction grows as the slope squared)"
         )
     summary["warnings"] = warnings
-    units = {**UNITS, "amplitude": {"angle": "rad", "transverse": "m"}.get(drive, "N m")}
+    units = {
+        **UNITS,
+        "amplitude": {"angle": "rad", "transverse": "m", "magnetic": "T"}.get(drive, "N m"),
+        "magnetization": "A m/T" if o["magnet"] == "induced" else "A m",
+    }
     result = finish("filament", summary, units, beat=b, filament=f)
     if o["out"]:
         from ..io import save_dataset
@@ -247,6 +292,21 @@ def filament(o: Options) -> TaskResult:
         result.summary["out"] = save_dataset(ds, o["out"])
         result = finish("filament", result.summary, units, beat=b, filament=f, dataset=ds)
     return result
+
+
+def _check_amplitude(drive, amplitude, L, A, bx) -> None:
+    """Refuse an amplitude past the drive's bound (beyond it the beat folds on itself
+    or the step cannot follow it)."""
+    bound, unit, named = {
+        "angle": (1.5, "rad", "1.5"),
+        "transverse": (L, "m", f"--length {L:g} m"),
+        "moment-wave": (20 * A / L, "N m", f"20 A / L = {20 * A / L:.3g} N m"),
+        "magnetic": (10 * bx, "T", f"10 --static-field = {10 * bx:g} T"),
+    }[drive]
+    if amplitude > bound:
+        raise ParameterError(
+            f"--amplitude {amplitude:g} {unit} is above {named} for --drive {drive}"
+        )
 
 
 def _beat_summary(f, b, amplitude):
@@ -258,13 +318,13 @@ def _beat_summary(f, b, amplitude):
     c = b.counters
     if c["failed_steps"]:
         warnings.append(f"{c['failed_steps']} step(s) stopped before Newton converged")
-    value = b.speed if (f.drive == "moment-wave" and not f.tethered) else b.thrust
-    before = b.thrust_previous if f.tethered else None
-    periodicity = abs(value - before) / max(abs(value), 1e-300) if before is not None else None
-    if periodicity is not None and periodicity > 1e-3:
+    value, before = (b.thrust, b.thrust_previous) if f.tethered else (b.speed, b.speed_previous)
+    scale = max(abs(value), 1e-12 * abs(b.envelope).max() * f.frequency)
+    periodicity = abs(value - before) / scale if scale > 0 else 0.0
+    if periodicity > 1e-3:
         warnings.append(
-            f"the thrust changed by {periodicity:.2g} of itself over the last period: not "
-            "yet periodic (raise --periods)"
+            f"the {'thrust' if f.tethered else 'speed'} changed by {periodicity:.2g} of "
+            "itself over the last period: not yet periodic (raise --periods)"
         )
     sp, L = f.sperm_number, f.length
     if sp / f.segments > 0.25:
@@ -296,27 +356,63 @@ def _beat_summary(f, b, amplitude):
         "segments": f.segments,
         "counters": c,
     }
+    summary["periodicity"] = periodicity
     if f.tethered:
-        summary = {
-            "thrust": b.thrust,
-            "lateral_force": b.lateral_force,
-            **summary,
-            "periodicity": periodicity,
-        }
+        summary = {"thrust": b.thrust, "lateral_force": b.lateral_force, **summary}
     return summary, warnings
 
 
-def _moment_wave_summary(f, b, o, amplitude) -> dict:
+def _magnet_options(o, L, A) -> dict:
+    """The magnetisation keywords of :class:`~undulate.elastic.ElasticFilament` (the
+    default strength gives Mn = 5)."""
+    if o["drive"] != "magnetic":
+        return {}
+    bx = o["static_field"]
+    strength = o["magnetization"]
+    if strength is None:
+        strength = DEFAULT_MAGNETOELASTIC * A / (bx * L**2)
+        strength = strength / bx if o["magnet"] == "induced" else strength
+    return {"magnet": o["magnet"], "magnetization": strength, "static_field": bx}
+
+
+#: The magnetoelastic number M B_x L^2 / A that the default magnetisation gives.
+DEFAULT_MAGNETOELASTIC = 5.0
+
+
+def _free_drive_theory(f, amplitude, tethered: bool) -> float:
+    """The closed-form thrust (tethered) or speed of a free drive at small amplitude."""
     from .. import theory
 
-    args = (f.length, f.bending_stiffness, f.c_par, f.c_perp, f.frequency, amplitude, f.waves)
-    out = {"waves": f.waves, "tethered": f.tethered}
+    base = (f.length, f.bending_stiffness, f.c_par, f.c_perp, f.frequency)
+    if f.drive == "magnetic":
+        args = (*base, f.effective_moment, f.static_field, amplitude)
+        if tethered:
+            return theory.filament_magnetic_thrust(*args, tethered=True)
+        return theory.filament_magnetic_speed(*args, f.head_drag)
+    args = (*base, amplitude, f.waves)
+    if tethered:
+        return theory.filament_moment_wave_thrust(*args, tethered=True)
+    return theory.filament_moment_wave_speed(*args, f.head_drag)
+
+
+def _free_drive_summary(f, b, o, amplitude) -> dict:
+    """The moment wave's and the magnetic drive's numbers: thrust on the pin or the
+    swimmer's speed, each beside its theory, and the drive's own parameters."""
+    out = {"tethered": f.tethered}
+    if f.drive == "magnetic":
+        out.update(
+            magnet=f.magnet,
+            magnetization=f.magnetization,
+            static_field=f.static_field,
+            magnetoelastic_number=f.magnetoelastic_number,
+        )
+    else:
+        out["waves"] = f.waves
+    lin = _free_drive_theory(f, amplitude, f.tethered)
     if f.tethered:
-        lin = theory.filament_moment_wave_thrust(*args, tethered=True)
         out["theory_thrust"] = lin
         out["thrust_over_theory"] = b.thrust / lin if lin != 0 else None
         return out
-    lin = theory.filament_moment_wave_speed(*args, f.head_drag)
     drag = f.c_par * f.length + f.head_drag
     out.update(
         speed=b.speed,
@@ -341,10 +437,14 @@ def _theory_beat(summary, f, amplitude) -> None:
 
     L, sp = f.length, f.sperm_number
     xi = f.arclength / L
+    head = f.head_drag / (f.c_perp * L)
     if f.drive == "moment-wave":
-        head = f.head_drag / (f.c_perp * L)
         eta = theory.filament_moment_wave_shape(xi, sp, f.waves, head, f.tethered)
         beat = amplitude * L**2 / f.bending_stiffness * eta
+    elif f.drive == "magnetic":
+        mn = f.magnetoelastic_number
+        eta = theory.filament_magnetic_shape(xi, sp, mn, head, f.tethered)
+        beat = f.effective_moment * amplitude * L**3 / f.bending_stiffness * eta
     else:
         scale = amplitude * (L if f.drive == "angle" else 1.0)
         beat = scale * theory.filament_linear_shape(xi, sp, f.drive)
