@@ -282,7 +282,15 @@ def test_elastic_filaments_figure(tmp_path):
     shapes = summary["shapes"]
     tips = [shapes[k]["tip_envelope_over_L"] for k in shapes]
     assert tips[0] > tips[1] > 100 * tips[2]  # the beat confined near the driven end
+    sperm = summary["sperm"]
+    assert all(sperm[k]["failed_steps"] == 0 for k in ("0.001", "0.005"))
+    assert sperm["amplitude_ratio"] < 0.9 and sperm["wavelength_ratio"] < 1.0
+    assert sperm["0.001"]["speed"] > sperm["0.005"]["speed"] > 0  # head first, slower
+    magnetic = summary["magnetic"]
+    assert magnetic["free_end_first"] and magnetic["worst_relative_error"] < 0.01
     assert all(c["pass"] for c in checked_claims("elastic-filaments", summary))
+    bad = {**summary, "magnetic": {**magnetic, "speeds": {**magnetic["speeds"], "4.5": 0.0}}}
+    assert not checked_claims("elastic-filaments", bad)[-1]["pass"]
 
 
 def test_complex_media_figure(tmp_path):

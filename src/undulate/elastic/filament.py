@@ -103,6 +103,17 @@ class FilamentBeat:
         """``|Y_i|`` (m)."""
         return np.abs(self.amplitude)
 
+    def body_wave(self, start: float = 0.2, stop: float = 0.9) -> tuple[float, float]:
+        """``(amplitude, wavelength)`` (m) of the beat over the part ``start..stop`` of
+        the body (fractions of the length from s = 0, away from the ends' boundary
+        layers): the mean envelope there, and ``2 pi / |d phase_lag / ds|`` from a line
+        fitted to the phase lag (inf for a beat with no travelling wave)."""
+        s = self.arclength
+        part = (s >= start * s[-1]) & (s <= stop * s[-1])
+        slope = np.polyfit(s[part], self.phase_lag[part], 1)[0]
+        wavelength = 2 * np.pi / abs(slope) if slope != 0 else np.inf
+        return float(self.envelope[part].mean()), float(wavelength)
+
     @property
     def phase_lag(self) -> np.ndarray:
         """Phase lag behind the drive ``sin(omega t) = Re[-i e^{i omega t}]`` (rad),

@@ -13,6 +13,17 @@ nothing; a floppy one beats only within 1/k of the driven end; between them the 
 peaks (angle near Sp 2.2, transverse near Sp 4.1). (B) Shapes over one period of the
 angle drive at theta0 = 0.5 rad at low, optimal and high Sp (colour: phase): a rigid
 pivot, a beat with a wave along the whole body, a wave confined near the driven end.
+(E, F) A sea-urchin sperm with mechanics instead of a prescribed shape: a 48 um flagellum
+(A = 4e-22 N m^2, Gray-Hancock drag, a 1 um head) driven by a travelling internal moment
+m0 sin(k s - wt) of two wavelengths at 35 Hz, in water and at five times its viscosity
+with the same motors; shapes over a period in the swimmer's frame: the beat's amplitude
+falls and its wavelength shortens a little as the viscosity rises (measured from the
+beat's envelope and phase; Brokaw 1966 saw the wavelength shorten, with motors that
+respond to the load, which a prescribed moment wave does not model). (G) The artificial
+magnetic flagellum of Dreyfus et al. (2005): a filament with a head in a static field
+along it and a small oscillating field across it, its swimming speed against Sp (line:
+the closed-form small-amplitude beat, our derivation; dots: the simulation); negative:
+free end first. (H) Its shapes at Sp 4 with the oscillating field equal to the static one.
 """
 
 from __future__ import annotations
@@ -27,7 +38,7 @@ from ._common import progress, save_figure, save_table
 
 TITLE = "Elastic filaments: thrust against sperm number, both drives, beside the closed form"
 #: Seconds to make, measured on a 2-core machine (see :mod:`undulate.figures`).
-COST = 5.5
+COST = 13.0
 
 #: A 10 um filament in water-like drag (c_par / c_perp = 1/2).
 LENGTH, STIFFNESS, C_PERP, C_PAR = 1e-5, 1e-21, 2e-3, 1e-3
@@ -37,6 +48,27 @@ SPERM_NUMBERS = (1.0, 1.5, 3.0, 6.0, 8.0, 11.0)
 #: locates the simulated maximum (the parabola's own error there is about 0.5%).
 HALF_SPACING = 0.15
 SHAPE_SPERM_NUMBERS = (1.0, None, 10.0)  # None: the angle drive's optimum
+
+#: The sea-urchin sperm with mechanics (panels E, F): flagellum length (m), stiffness
+#: (N m^2), frequency (Hz), head and axoneme radius (m), the moment wave's wavelength (m)
+#: and amplitude (N m, giving a beat of about 3.5 um in water), the two viscosities (Pa s).
+SPERM = {
+    "length": 48e-6,
+    "stiffness": 4e-22,
+    "frequency": 35.0,
+    "head_radius": 1e-6,
+    "radius": 0.1e-6,
+    "wavelength": 24e-6,
+    "moment": 1e-16,
+}
+SPERM_VISCOSITIES = (1e-3, 5e-3)
+#: The magnetic swimmer (panels G, H), in the 10 um filament's units: magnetoelastic
+#: number, the static field (T), the small oscillating field (T), a head's drag (in
+#: c_perp L) and the sperm numbers simulated.
+MAGNETOELASTIC, STATIC_FIELD = 4.0, 0.01
+SMALL_FIELD = 0.01 * STATIC_FIELD
+MAGNETIC_HEAD = 0.3
+MAGNETIC_SPERM_NUMBERS = (1.5, 2.3, 3.0, 4.5, 6.0)
 
 
 def _frequency(sp: float) -> float:
@@ -81,13 +113,153 @@ def _shapes(sp, amplitude=0.5, snapshots=8):
     return b.frames[picks], b
 
 
+def _sperm(viscosity, snapshots=8):
+    """The sperm with mechanics at ``viscosity``: its beat and the shapes of one period
+    in the frame of its mean axis, the head at the origin of each snapshot."""
+    p = SPERM
+    c_par, c_perp = theory.gray_hancock_coefficients(viscosity, p["radius"], p["wavelength"])
+    f = ElasticFilament(
+        p["length"],
+        p["stiffness"],
+        c_par,
+        c_perp,
+        drive="moment-wave",
+        amplitude=p["moment"],
+        frequency=p["frequency"],
+        segments=128,
+        waves=p["length"] / p["wavelength"],
+        head_drag=theory.stokes_drag_coefficient(viscosity, p["head_radius"]),
+    )
+    b = f.beat(periods=10, steps_per_period=400)
+    picks = np.linspace(0, len(b.times), snapshots, endpoint=False).astype(int)
+    turn = np.array([[b.axis[0], b.axis[1]], [-b.axis[1], b.axis[0]]])  # mean axis -> x
+    frames = (b.frames[picks] - b.frames[picks, :1]) @ turn.T
+    return f, b, frames
+
+
+def _beat_measures(f, b) -> dict:
+    """Amplitude and wavelength (m) over the middle of the body
+    (:meth:`~undulate.elastic.filament.FilamentBeat.body_wave`), speed (m/s)."""
+    amplitude, wavelength = b.body_wave()
+    return {
+        "amplitude": amplitude,
+        "wavelength": wavelength,
+        "speed": b.speed,
+        "sperm_number": f.sperm_number,
+        "failed_steps": b.counters["failed_steps"],
+    }
+
+
+def _magnetic(sp, field=SMALL_FIELD, segments=64, periods=40):
+    """The magnetic swimmer at Sp: its beat, and the closed-form speed."""
+    moment = MAGNETOELASTIC * STIFFNESS / (STATIC_FIELD * LENGTH**2)
+    zeta = MAGNETIC_HEAD * C_PERP * LENGTH
+    f = ElasticFilament(
+        LENGTH,
+        STIFFNESS,
+        C_PAR,
+        C_PERP,
+        drive="magnetic",
+        amplitude=field,
+        frequency=_frequency(sp),
+        segments=segments,
+        magnetization=moment,
+        static_field=STATIC_FIELD,
+        head_drag=zeta,
+    )
+    b = f.beat(periods=periods, steps_per_period=400)
+    closed = theory.filament_magnetic_speed(
+        LENGTH, STIFFNESS, C_PAR, C_PERP, f.frequency, moment, STATIC_FIELD, field, zeta
+    )
+    return b, closed
+
+
+def _sperm_panels(axes, out) -> None:
+    colours = ("C0", "C3")
+    for ax, mu, colour in zip(axes, SPERM_VISCOSITIES, colours, strict=True):
+        f, b, frames = _sperm(mu)
+        for r in frames:
+            ax.plot(r[:, 0] * 1e6, r[:, 1] * 1e6, color=colour, lw=1.0, alpha=0.8)
+        ax.plot(0, 0, "ko", ms=6)
+        ax.set_aspect("equal")
+        m = _beat_measures(f, b)
+        out.setdefault("sperm", {})[f"{mu:g}"] = m
+        ax.set_title(
+            f"({'EF'[SPERM_VISCOSITIES.index(mu)]}) sperm, mu = {mu * 1e3:g} mPa s: "
+            f"b = {m['amplitude'] * 1e6:.2f} um, lambda = {m['wavelength'] * 1e6:.1f} um",
+            fontsize=9,
+        )
+        ax.set_xlabel("along the mean axis (um)")
+    axes[0].set_ylabel("across (um), same motors")
+    water, thick = (out["sperm"][f"{mu:g}"] for mu in SPERM_VISCOSITIES)
+    out["sperm"]["amplitude_ratio"] = thick["amplitude"] / water["amplitude"]
+    out["sperm"]["wavelength_ratio"] = thick["wavelength"] / water["wavelength"]
+    out["sperm"]["speed_ratio"] = thick["speed"] / water["speed"]
+
+
+def _magnetic_panels(axes, out) -> None:
+    ax = axes[0]
+    grid = np.linspace(1.0, 7.0, 121)
+    moment = MAGNETOELASTIC * STIFFNESS / (STATIC_FIELD * LENGTH**2)
+    zeta = MAGNETIC_HEAD * C_PERP * LENGTH
+
+    def scale(sp):  # speeds in L f (B_y / B_x)^2, the small-field law's own unit
+        return LENGTH * _frequency(sp) * (SMALL_FIELD / STATIC_FIELD) ** 2
+
+    def closed(sp):
+        return theory.filament_magnetic_speed(
+            LENGTH,
+            STIFFNESS,
+            C_PAR,
+            C_PERP,
+            _frequency(sp),
+            moment,
+            STATIC_FIELD,
+            SMALL_FIELD,
+            zeta,
+        )
+
+    ax.plot(grid, [closed(sp) / scale(sp) for sp in grid], "C2", label="closed form")
+    sim = {sp: _magnetic(sp) for sp in MAGNETIC_SPERM_NUMBERS}
+    ax.plot(
+        MAGNETIC_SPERM_NUMBERS,
+        [sim[sp][0].speed / scale(sp) for sp in MAGNETIC_SPERM_NUMBERS],
+        "o",
+        color="C2",
+        label="simulated",
+    )
+    ax.axhline(0, color="0.7", lw=0.8)
+    ax.set_xlabel("sperm number Sp")
+    ax.set_ylabel("U / (L f (B_y/B_x)^2), head first > 0")
+    ax.set_title(f"(G) magnetic swimmer, Mn = {MAGNETOELASTIC:g}, B_y = B_x / 100", fontsize=9)
+    ax.legend(fontsize=7)
+    out["magnetic"] = {
+        "worst_relative_error": max(abs(b.speed / c - 1) for b, c in sim.values()),
+        "speeds": {f"{sp:g}": sim[sp][0].speed for sp in MAGNETIC_SPERM_NUMBERS},
+        "closed_form": {f"{sp:g}": sim[sp][1] for sp in MAGNETIC_SPERM_NUMBERS},
+        "free_end_first": all(b.speed < 0 for b, _ in sim.values()),
+    }
+    b, _ = _magnetic(4.0, field=STATIC_FIELD, periods=12)
+    cmap = colormap("twilight")
+    picks = np.linspace(0, len(b.times), 8, endpoint=False).astype(int)
+    for j, k in enumerate(picks):
+        r = b.frames[k] - b.frames[k, :1]
+        axes[1].plot(r[:, 0] / LENGTH, r[:, 1] / LENGTH, color=cmap(j / len(picks)), lw=1.3)
+    axes[1].plot(0, 0, "ko", ms=6)
+    axes[1].set_aspect("equal")
+    axes[1].set_xlabel("x / L (head at the origin)")
+    axes[1].set_title("(H) magnetic swimmer, Sp 4, B_y = B_x", fontsize=9)
+    out["magnetic"]["large_field_speed_over_L_f"] = b.speed / (LENGTH * _frequency(4.0))
+
+
 def make(out_dir) -> dict:
-    fig, axes = subplots(1, 4, figsize=(16, 4.2))
+    fig, grid_axes = subplots(2, 4, figsize=(16, 8.4))
     fig.set_layout_engine("constrained")
+    axes, lower = grid_axes[0], grid_axes[1]
     ax = axes[0]
     grid = np.linspace(0.5, 12.0, 231)
     rows, out = [], {}
-    total, done = 2 * (len(SPERM_NUMBERS) + 3) + 3, 0
+    total, done = 2 * (len(SPERM_NUMBERS) + 3) + 5, 0
     for drive, colour in zip(DRIVES, ("C0", "C3"), strict=True):
         sp_max, top = theory.filament_thrust_optimum(drive)
         ax.plot(
@@ -144,6 +316,10 @@ def make(out_dir) -> dict:
         done += 1
         progress(done, total)
     axes[1].set_ylabel("y / L (angle drive, theta0 = 0.5 rad)")
+    _sperm_panels(lower[:2], out)
+    progress(done + 1, total)
+    _magnetic_panels(lower[2:], out)
+    progress(total, total)
     paths = save_figure(fig, out_dir, "elastic_filaments")
     paths.append(
         save_table(
@@ -164,6 +340,14 @@ SOURCE = (
 RECALLED = (
     "; Wiggins & Goldstein (1998, Fig. 3) recalled, not read, only as a single maximum of "
     "the propulsive force at Sp of a few, then a plateau"
+)
+
+
+MAGNETIC_SOURCE = (
+    "closed-form small-amplitude beat of a magnetised filament with a head (our "
+    "derivation, undulate.theory.filament_magnetic_speed), an independent computation "
+    "from the nonlinear simulation; Dreyfus et al. (2005) report their swimmer going free "
+    "end first, as both do here"
 )
 
 
@@ -193,4 +377,15 @@ def claims(s: dict) -> list[dict]:
                 0.01,
             )
         )
+    out.append(
+        claim(
+            "magnetic swimmer at Sp 4.5: the simulated speed at small field is the closed "
+            "form's, negative (free end first)",
+            "Elastic filaments",
+            s["magnetic"]["speeds"]["4.5"],
+            s["magnetic"]["closed_form"]["4.5"],
+            MAGNETIC_SOURCE,
+            0.01,
+        )
+    )
     return out

@@ -46,6 +46,8 @@ UNITS = {
     "theory_envelope": "m",
     "envelope_arclength": "m",
     "phase_lag": "rad",
+    "beat_amplitude": "m",
+    "beat_wavelength": "m",
     "theory_phase_lag": "rad",
     "periodicity": "1",
     "bending_time": "s",
@@ -336,6 +338,7 @@ def _beat_summary(f, b, amplitude):
     if b.envelope.max() > 0 and moving.sum() > 2:
         trend = np.polyfit(b.arclength[moving], b.phase_lag[moving], 1)[0]
         direction = "driven-to-free" if trend > 0 else "free-to-driven"
+    body_amplitude, body_wavelength = b.body_wave()
     summary = {
         "sperm_number": sp,
         "power": b.power,
@@ -345,6 +348,8 @@ def _beat_summary(f, b, amplitude):
         "amplitude_envelope": b.envelope[picks].tolist(),
         "phase_lag": b.phase_lag[picks].tolist(),
         "wave_direction": direction,
+        "beat_amplitude": body_amplitude,
+        "beat_wavelength": body_wavelength if np.isfinite(body_wavelength) else None,
         "bending_time": f.bending_time,
         "drive": f.drive,
         "length": L,
