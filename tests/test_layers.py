@@ -82,11 +82,10 @@ def test_every_layer_has_a_floor():
     assert layers - set(FLOOR) == set(), "add the new layer to FLOORS and docs/architecture.md"
 
 
-#: Known upward imports, each a debt with its reason (nothing else may be added here):
-#: the optimal-gaits figure runs the ``optimize`` and ``estimate-k`` tasks because the
-#: optimiser's core (the Problem, the L-BFGS-B/SLSQP driver) still lives in the task
-#: module; moving it into a library layer removes this entry (issue 24).
-KNOWN_DEBTS = {"figures/optimal_gaits.py": {"tasks"}}
+#: Known upward imports, each a debt with its reason (nothing else may be added here).
+#: None today: the optimiser's core, once in the ``optimize`` task, is the library's
+#: ``solver.gait_optimization`` (issue 24), which the optimal-gaits figure calls.
+KNOWN_DEBTS: dict[str, set] = {}
 
 
 @pytest.mark.parametrize("path", FILES, ids=lambda p: str(p.relative_to(PACKAGE)))

@@ -90,7 +90,8 @@ def test_gradient_check_is_below_1e_6(objective, K):
 def test_a_slightly_wrong_gradient_would_fail_the_check():
     """The check can fail: a gradient off by 1e-5 relative reads as 1e-5."""
     from undulate.media import ResistiveMedium
-    from undulate.tasks.optimize import _gradient_check, sinusoid_objective
+    from undulate.solver.gait_optimization import gradient_check as _gradient_check
+    from undulate.solver.gait_optimization import sinusoid_objective
 
     medium = ResistiveMedium.from_K(10.0)
     x = np.array([0.08, 1.2])
@@ -155,3 +156,30 @@ def test_optimum_on_a_bound_is_said():
     assert res["at_bounds"] == ["amplitude"]
     assert any("bound of amplitude" in w for w in res["warnings"])
     assert res["gradient_norm"] < 1e-6  # projected: the outward component left out
+
+
+def test_the_library_entry_point_is_what_the_command_runs():
+    """``optimize_gait`` on a declared problem gives the command's optimum, with SciPy's
+    counters on its result object; ``keep`` filters the runs that may win."""
+    from undulate import tasks
+    from undulate.media import ResistiveMedium
+    from undulate.solver.gait_optimization import Problem, optimize_gait, wave_family_bounds
+
+    problem = Problem("sinusoid", "efficiency", ResistiveMedium.from_K(10.0), 1.0, 1.0, 33, 24)
+    names, bounds, start = wave_family_bounds("sinusoid")
+    best = optimize_gait(problem, bounds, start, starts=3, seed=1)
+    cli = tasks.run(
+        "optimize", family="sinusoid", K=10.0, points=33, frames_per_cycle=24, length=1.0,
+        starts=3, seed=1,
+    ).summary  # fmt: skip
+    assert dict(zip(names, best.x, strict=True)) == pytest.approx(cli["parameters"], rel=1e-12)
+    assert best.value == pytest.approx(cli["objective_value"], rel=1e-12)
+    assert best.converged and best.result.nit == cli["iterations"] and len(best.runs) == 3
+    assert best.history[-1] == pytest.approx(best.value, rel=1e-9)
+    last = optimize_gait(problem, bounds, start, starts=3, seed=1, keep=lambda x: x is None)
+    assert np.array_equal(last.x, best.x)  # none kept: all compete
+    first = best.runs[0][1].x
+    only = optimize_gait(
+        problem, bounds, start, starts=3, seed=1, keep=lambda x: np.array_equal(x, first)
+    )
+    assert np.array_equal(only.x, first)

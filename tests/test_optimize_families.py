@@ -16,7 +16,8 @@ from undulate.cli import main
 from undulate.errors import ParameterError
 from undulate.media import ResistiveMedium
 from undulate.solver.derivatives import fourier_sensitivities, sawtooth_sensitivities
-from undulate.tasks.optimize import Problem, _gradient_check
+from undulate.solver.gait_optimization import Problem
+from undulate.solver.gait_optimization import gradient_check as _gradient_check
 
 L, F, POINTS, FRAMES = 1e-3, 1.0, 17, 24
 CHEAP = {"points": POINTS, "frames_per_cycle": FRAMES}

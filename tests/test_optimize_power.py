@@ -15,7 +15,8 @@ from undulate import tasks
 from undulate.cli import main
 from undulate.errors import ParameterError
 from undulate.media import ResistiveMedium
-from undulate.tasks.optimize import Problem, _gradient_check
+from undulate.solver.gait_optimization import Problem
+from undulate.solver.gait_optimization import gradient_check as _gradient_check
 
 CHEAP = {"points": 17, "frames_per_cycle": 24}
 MEDIUM = ResistiveMedium.from_K(10.0)

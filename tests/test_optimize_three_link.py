@@ -16,6 +16,8 @@ from undulate.errors import ParameterError
 from undulate.gaits.swimmers import LinkChain
 from undulate.media import ResistiveMedium
 from undulate.solver.derivatives import gait_outcomes
+from undulate.solver.gait_optimization import Problem
+from undulate.solver.gait_optimization import gradient_check as _gradient_check
 from undulate.solver.stroke_sensitivities import (
     stroke_windings,
     three_link_batch,
@@ -23,7 +25,6 @@ from undulate.solver.stroke_sensitivities import (
     three_link_sensitivities,
     three_link_stroke,
 )
-from undulate.tasks.optimize import Problem, _gradient_check
 
 L, F = 3.0, 1.0
 CHEAP = {"points_per_link": 8, "frames_per_cycle": 48}

@@ -14,8 +14,9 @@ import pytest
 from undulate import classic, tasks, theory
 from undulate.errors import ParameterError
 from undulate.media import ResistiveMedium
+from undulate.solver.gait_optimization import Problem
+from undulate.solver.gait_optimization import gradient_check as _gradient_check
 from undulate.solver.stroke_sensitivities import three_sphere_batch, three_sphere_outcomes
-from undulate.tasks.optimize import Problem, _gradient_check
 
 X2 = np.array([1.1, 0.15, 0.02, -0.03, 0.9, -0.05, 0.12, 0.04, 0.01])  # N = 2, generic
 

@@ -18,7 +18,7 @@ from undulate.errors import ParameterError
 from undulate.media import ResistiveMedium
 from undulate.solver.core import net_displacement, solve_shapes
 from undulate.solver.derivatives import fourier_sensitivities, sawtooth_sensitivities
-from undulate.tasks.optimize import Problem
+from undulate.solver.gait_optimization import Problem
 
 L, F = 1e-3, 1.0
 

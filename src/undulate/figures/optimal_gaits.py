@@ -55,9 +55,23 @@ SKIPPED_RECORDED = (
 
 
 def _problem(K, objective="efficiency", family="sinusoid", points=POINTS, frames=FRAMES, **kw):
-    from ..tasks.optimize import Problem
+    from ..solver.gait_optimization import Problem
 
     return Problem(family, objective, ResistiveMedium.from_K(K), 1.0, 1.0, points, frames, **kw)
+
+
+def _optimum(problem, start=None, modes=3):
+    """The optimum of ``problem`` within the wave family's default bounds (those of
+    ``undulate optimize``), from ``start`` (default: the middle of the bounds), by
+    :func:`~undulate.solver.gait_optimization.optimize_gait`; returns the
+    :class:`~undulate.solver.gait_optimization.GaitOptimum` and the parameters by name."""
+    from ..solver.gait_optimization import optimize_gait, wave_family_bounds
+
+    names, bounds, middle = wave_family_bounds(
+        problem.family, infinite=problem.infinite, modes=modes
+    )
+    best = optimize_gait(problem, bounds, middle if start is None else start)
+    return best, dict(zip(names, map(float, best.x), strict=True))
 
 
 def _values(problem, xs) -> np.ndarray:
@@ -73,21 +87,11 @@ def _values(problem, xs) -> np.ndarray:
 
 
 def _landscape(K) -> dict:
-    from .. import tasks
-
     problem = _problem(K)
     grid = _values(problem, [(a, w) for a in AMPLITUDES for w in WAVES])
     i, j = np.unravel_index(np.argmax(grid), (len(AMPLITUDES), len(WAVES)))
-    best = tasks.run(
-        "optimize",
-        family="sinusoid",
-        K=K,
-        length=1.0,
-        points=POINTS,
-        frames_per_cycle=FRAMES,
-        start=(float(AMPLITUDES[i]), float(WAVES[j])),
-    ).summary
-    x = np.array([best["parameters"]["amplitude"], best["parameters"]["waves"]])
+    best, _ = _optimum(problem, start=(float(AMPLITUDES[i]), float(WAVES[j])))
+    x = best.x
     near = [x + np.array([i * STEPS[0], j * STEPS[1]]) for i in (-1, 0, 1) for j in (-1, 0, 1)]
     # the neighbours inside optimize's default bounds (A/lambda 0.01-0.5, waves 0.5-3)
     inside = [y for y in near if 0.01 <= y[0] <= 0.5 and 0.5 <= y[1] <= 3.0]
@@ -97,10 +101,10 @@ def _landscape(K) -> dict:
         "grid": grid.reshape(len(AMPLITUDES), len(WAVES)),
         "amplitude": float(x[0]),
         "waves": float(x[1]),
-        "efficiency": float(best["efficiency"]),
-        "converged": bool(best["converged"]),
-        "gradient_norm": float(best["gradient_norm"]),
-        "at_bounds": list(best["at_bounds"]),
+        "efficiency": float(best.outcomes.efficiency),
+        "converged": bool(best.converged),
+        "gradient_norm": float(best.gradient_norm),
+        "at_bounds": [("amplitude", "waves")[j] for j in best.at_bounds],
         "grid_max": float(grid.max()),
         "neighbour_max": float(_values(problem, near).max()),
     }
@@ -159,7 +163,7 @@ def _recorded() -> list[dict] | None:
     """Each recording's measured K (``estimate-k``), its nearest sinusoid, the panel
     whose K is nearest in log, its efficiency there and at the measured K, and the
     sinusoid optimum started from it at the measured K; None without the recordings."""
-    from .. import tasks
+    from ..estimate import estimate_k
     from ..io import read_recording
 
     root = recordings_dir()
@@ -170,14 +174,11 @@ def _recorded() -> list[dict] | None:
     for path in paths:
         rec = read_recording(path)
         ratio, waves, arclength_waves = recorded_sinusoid(rec.xy[rec.valid])
-        k = tasks.run("estimate-k", file=str(path)).summary
+        k = estimate_k(rec).to_dict()
         K = float(k["K"])
         panel = min(K_VALUES, key=lambda v: abs(np.log(v / K)))
         x = (min(ratio, 0.5), min(max(waves, 0.5), 3.0))  # optimize's default bounds
-        best = tasks.run(
-            "optimize", family="sinusoid", K=K, length=1.0, points=POINTS,
-            frames_per_cycle=FRAMES, start=x,
-        ).summary  # fmt: skip
+        best, parameters = _optimum(_problem(K), start=x)
         out.append(
             {
                 "recording": path.name,
@@ -189,30 +190,23 @@ def _recorded() -> list[dict] | None:
                 "panel_K": float(panel),
                 "efficiency_panel": float(_values(_problem(panel), [x])[0]),
                 "efficiency": float(_values(_problem(K), [x])[0]),
-                "optimum_efficiency": float(best["efficiency"]),
-                "optimum": dict(best["parameters"]),
-                "optimum_converged": bool(best["converged"]),
+                "optimum_efficiency": float(best.outcomes.efficiency),
+                "optimum": parameters,
+                "optimum_converged": bool(best.converged),
             }
         )
     return out
 
 
 def _sawtooth(K) -> dict:
-    from .. import tasks
-
     angles, etas, shapes = [], [], None
     for segments in (128, 256):
-        res = tasks.run(
-            "optimize",
-            family="sawtooth",
-            K=K,
-            infinite=True,
-            length=1.0,
-            points=segments + 1,
-            frames_per_cycle=segments,
-        ).summary
-        angles.append(res["parameters"]["angle"])
-        etas.append(res["efficiency"])
+        problem = _problem(
+            K, family="sawtooth", points=segments + 1, frames=segments, infinite=True
+        )
+        best, parameters = _optimum(problem)
+        angles.append(parameters["angle"])
+        etas.append(float(best.outcomes.efficiency))
     problem = _problem(K, family="sawtooth", points=129, frames=8, infinite=True)
     shapes = problem.sensitivities(np.array([angles[-1]]))[1][0]
     return {
@@ -225,23 +219,20 @@ def _sawtooth(K) -> dict:
 
 
 def _fourier() -> dict:
-    from .. import tasks
-
-    res = tasks.run(
-        "optimize",
+    problem = _problem(
+        FOURIER_K,
         family="fourier",
-        K=FOURIER_K,
-        modes=FOURIER_MODES,
-        infinite=True,
-        length=1.0,
         points=FOURIER_POINTS,
-        frames_per_cycle=FOURIER_POINTS - 1,
-    ).summary
-    x = np.array(list(res["parameters"].values()))
+        frames=FOURIER_POINTS - 1,
+        infinite=True,
+        waves=1.0,
+    )
+    best, parameters = _optimum(problem, modes=FOURIER_MODES)
+    x = best.x
     problem = _problem(FOURIER_K, family="fourier", points=FOURIER_POINTS, frames=8, infinite=True)
     return {
-        "efficiency": float(res["efficiency"]),
-        "parameters": res["parameters"],
+        "efficiency": float(best.outcomes.efficiency),
+        "parameters": parameters,
         "shape": problem.sensitivities(x)[1][0],
     }
 

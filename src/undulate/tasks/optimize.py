@@ -7,9 +7,10 @@ multi-start) on the exact gradient of the solve."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from ..errors import ParameterError
+from ..solver import gait_optimization as opt
+from ..solver.gait_optimization import Problem, gradient_check, kkt_residual
 from ._params import (
     COUNT,
     FREQUENCY,
@@ -150,26 +151,26 @@ PARAMS = (
     Param(
         "amplitude_range",
         Numbers(2, "LOW,HIGH", positive=True),
-        (0.01, 0.5),
+        opt.AMPLITUDE_BOUNDS,
         "Bounds on A/lambda.",
     ),
     Param(
         "waves_range",
         Numbers(2, "LOW,HIGH", positive=True),
-        (0.5, 3.0),
+        opt.WAVES_BOUNDS,
         "Bounds on the waves (wavelengths along x per body length).",
     ),
     Param(
         "angle_range",
         Numbers(2, "LOW,HIGH", positive=True),
-        (0.05, 1.4),
+        opt.ANGLE_BOUNDS,
         "Bounds on the sawtooth's angle theta (rad).",
         unit="rad",
     ),
     Param(
         "coefficient_bound",
         POSITIVE,
-        1.0,
+        opt.COEFFICIENT_BOUND,
         "Bound C on the Fourier coefficients: -C <= a_n, b_n <= C (rad).",
         unit="rad",
     ),
@@ -265,7 +266,7 @@ PARAMS = (
     ),
     Param("points", Number(low=8, high=2000, integer=True), 33, "Points per body."),
     Param("frames_per_cycle", Number(low=8, high=10**5, integer=True), 60, "Frames per cycle."),
-    Param("max_iterations", COUNT, 100, "Most L-BFGS-B iterations."),
+    Param("max_iterations", COUNT, opt.MAX_ITERATIONS, "Most L-BFGS-B iterations."),
     Param(
         "plot",
         Path(output=True, dir_okay=False),
@@ -284,7 +285,7 @@ PARAMS = (
     Param(
         "tolerance",
         Number(low=1e-14, high=1e-2),
-        1e-10,
+        opt.TOLERANCE,
         "Projected-gradient tolerance of L-BFGS-B (pgtol; on the dimensionless objective).",
         unit="1",
     ),
@@ -343,21 +344,24 @@ def _names_and_bounds(o: Options):
     import numpy as np
 
     family = o["family"]
-    if family == "sinusoid" and o["infinite"]:
-        bounds = [_range(o, "amplitude_range", 2.0)]
-        names, labels = ("amplitude",), ("A/lambda",)
-        start = [0.5 * sum(bounds[0])]
-    elif family == "sinusoid":
-        bounds = [_range(o, "amplitude_range", 2.0), _range(o, "waves_range", 50.0)]
-        names, labels = ("amplitude", "waves"), ("A/lambda", "waves")
-        start = [0.5 * (lo + hi) for lo, hi in bounds]
-    elif family == "sawtooth":
-        bounds = [_range(o, "angle_range", 0.5 * np.pi)]
-        if bounds[0][1] >= 0.5 * np.pi:
-            raise ParameterError("--angle-range: HIGH must be below pi/2 (the body folds back)")
-        names = labels = ("angle",)
-        start = [0.5 * sum(bounds[0])]
-    elif family == "three-link":
+    if family in ("sinusoid", "sawtooth", "fourier"):
+        ranges = {}
+        if family == "sinusoid":
+            ranges["amplitude"] = _range(o, "amplitude_range", 2.0)
+            if not o["infinite"]:
+                ranges["waves"] = _range(o, "waves_range", 50.0)
+        if family == "sawtooth":
+            ranges["angle"] = _range(o, "angle_range", 0.5 * np.pi)
+            if ranges["angle"][1] >= 0.5 * np.pi:
+                raise ParameterError("--angle-range: HIGH must be below pi/2 (the body folds back)")
+        if family == "fourier":
+            ranges = {"coefficient": float(o["coefficient_bound"]), "modes": int(o["modes"])}
+        names, bounds, start = opt.wave_family_bounds(
+            family, infinite=bool(o["infinite"]), **ranges
+        )
+        labels = {"amplitude": "A/lambda"}
+        return names, tuple(labels.get(n, n) for n in names), bounds, start
+    if family == "three-link":
         from ..solver.stroke_sensitivities import three_link_names
 
         bound, n = _joint_bound(o), int(o["modes"])
@@ -378,12 +382,6 @@ def _names_and_bounds(o: Options):
         mid = 0.5 * (lo + hi)
         start[names.index("c1")] = start[names.index("c2")] = mid
         start[names.index("a1_1")] = start[names.index("b2_1")] = 0.25 * span
-    else:
-        c, n = float(o["coefficient_bound"]), int(o["modes"])
-        names = labels = tuple(f"{ab}{k}" for k in range(1, n + 1) for ab in "ab")
-        bounds = [(-c, c)] * (2 * n)
-        start = [0.0] * (2 * n)
-        start[1] = 0.5 * c
     return names, labels, bounds, start
 
 
@@ -495,260 +493,6 @@ def _bounds(o: Options):
         if slack.min() < 0:  # the default start shrunk to 0.9 of the largest feasible
             start = list(0.9 * np.asarray(start) * h[0] / (h - slack).max())
     return bounds, tuple(start)
-
-
-@dataclass(frozen=True)
-class Problem:
-    """One optimisation problem: the family, the objective and everything held fixed."""
-
-    family: str
-    objective: str
-    medium: object
-    length: float
-    frequency: float
-    points: int
-    frames: int
-    waves: float = 1.5
-    #: One arclength wavelength of an infinite body (waves = 1, no rotation).
-    infinite: bool = False
-    #: Three-link: tail, middle, head link lengths relative to each other (their sum is
-    #: ``length``); ``points`` is then the segments per link.
-    link_lengths: tuple = (1.0, 1.0, 1.0)
-    #: Three-sphere: sphere radius over L, and the viscosity (Pa s).
-    radius: float = 0.05
-    viscosity: float = 1e-3
-
-    def towing_resistance(self) -> float:
-        """``R_tow`` (N s/m): the force per unit speed of towing the straight body
-        (``c_par L``) or the three spheres without interaction (``18 pi mu a``), so that
-        Lighthill's efficiency is ``R_tow U^2 / P``."""
-        if self.family == "three-sphere":
-            return 18 * math.pi * self.viscosity * self.radius * self.length
-        return float(self.medium.c_par) * self.length
-
-    def links(self):
-        """The three-link body's link lengths (m), summing to ``length``."""
-        w = [float(v) for v in self.link_lengths]
-        return tuple(self.length * v / sum(w) for v in w)
-
-    def sensitivities(self, x):
-        """Time ``(frames,)`` (s), body-frame shapes and their derivatives by the
-        parameters x (:mod:`undulate.solver.derivatives`), and the wave speed along x
-        relative to the body (m/s)."""
-        import numpy as np
-
-        from .. import gaits
-        from ..solver import derivatives as d
-
-        L, f, n = self.length, self.frequency, self.points
-        t = np.linspace(0.0, 1.0 / f, self.frames + 1)
-        if self.family == "three-link":
-            from ..solver.stroke_sensitivities import three_link_sensitivities
-
-            modes = (len(x) - 1) // 4
-            shapes, dshapes = three_link_sensitivities(x, modes, self.links(), n, f, t)
-            return t, shapes, dshapes, None
-        if self.family == "sinusoid" and self.infinite:
-            shapes, dshapes, waves = d.infinite_sinusoid_sensitivities(float(x[0]), L, f, n, t)
-            return t, shapes, dshapes, f * L / waves
-        if self.family == "sinusoid":
-            amplitude, waves = (float(p) for p in x)
-            gait = gaits.builtin("sinusoid", L, f, n, amplitude, waves)
-            return t, *d.sinusoid_sensitivities(gait, t), f * L / waves
-        waves = 1.0 if self.infinite else self.waves
-        lam, body = L / waves, not self.infinite
-        if self.family == "sawtooth":
-            angle = float(x[0])
-            shapes, dshapes = d.sawtooth_sensitivities(angle, waves, L, f, n, t, body)
-            return t, shapes, dshapes, f * lam * np.cos(angle)
-        shapes, dshapes = d.fourier_sensitivities(x, waves, L, f, n, t, body)
-        # the wave axis advances |<exp(i psi)>| Lambda per wavelength (exact for N < 128)
-        q = np.linspace(0.0, 1.0, 256, endpoint=False)
-        chord = abs(np.exp(1j * d.fourier_wave(x, 1.0, 1.0, 1.0)(q, [0.0])[0]).mean())
-        return t, shapes, dshapes, f * lam * float(chord)
-
-    def __call__(self, x):
-        """Objective (dimensionless), its exact gradient, the
-        :class:`~undulate.solver.derivatives.GaitOutcomes` and the wave speed (m/s).
-
-        speed: ``U / (L f)``; efficiency: ``c_par U^2 L / P``; distance-per-cycle:
-        ``U T / L`` with T the cycle (one cycle is solved, so it equals the speed's). U is
-        the distance per cycle of the points' mean over T, L the body length (the links'
-        sum for three-link), P the mean dissipated power."""
-        import numpy as np
-
-        from ..solver.derivatives import gait_outcomes
-
-        if self.family == "three-sphere":
-            from ..solver.stroke_sensitivities import three_sphere_outcomes
-
-            modes = (len(x) - 1) // 4
-            L, f = self.length, self.frequency
-            out = three_sphere_outcomes(
-                x, modes, L, self.radius * L, self.viscosity, f, self.frames
-            )
-            wave_speed = None
-        else:
-            t, shapes, dshapes, wave_speed = self.sensitivities(np.asarray(x, dtype=float))
-            out = gait_outcomes(
-                shapes, dshapes, self.medium, t, self.length, infinite=self.infinite
-            )
-        if self.objective == "efficiency":
-            value, grad = out.efficiency, out.d_efficiency
-        elif self.objective == "speed-at-power":
-            value, grad = speed_at_power(out, self.towing_resistance())
-        else:  # speed and distance per cycle: the same number at one cycle, fixed f
-            scale = self.length * self.frequency
-            value, grad = out.speed / scale, out.d_speed / scale
-        return float(value), np.asarray(grad, dtype=float), out, wave_speed
-
-
-def speed_at_power(out, towing_resistance):
-    """The speed at a given mean power over the towing speed at that power, and its
-    exact gradient, from the speed's and the power's.
-
-    At low Reynolds number every velocity of a gait of fixed shape scales as its
-    frequency f, so over one cycle (fixed shape sequence) ``U = f D(p)`` and, the drag
-    being linear, the mean power ``P = f^2 W(p)``. The frequency that spends the power
-    ``P*`` is ``f* = f sqrt(P*/P)`` and the speed there is
-
-        U* = U sqrt(P* / P)                                            (m/s).
-
-    Divided by ``U_tow = sqrt(P* / R_tow)``, the speed at which the power ``P*`` tows the
-    straight body (``R_tow = c_par L``; :meth:`Problem.towing_resistance`),
-
-        J = U* / U_tow = U sqrt(R_tow / P) = sqrt(eta),
-        dJ = sqrt(R_tow / P) (dU - U dP / (2 P)),
-
-    eta Lighthill's efficiency ``R_tow U^2 / P``. J does not depend on P* or f: the
-    shape that is fastest at a fixed power is the most efficient one (for linear drag;
-    in a nonlinear medium P is not f^2 W and the two part), and the power only sets
-    the frequency and the speed (:func:`optimize` reports them at P*). Returns
-    ``(J, dJ)``, dimensionless."""
-    import numpy as np
-
-    root = math.sqrt(towing_resistance / out.power)
-    grad = root * (np.asarray(out.d_speed) - out.speed * np.asarray(out.d_power) / (2 * out.power))
-    return root * out.speed, grad
-
-
-def sinusoid_objective(params, objective, medium, length, frequency, points, frames):
-    """The sinusoid's :class:`Problem`: objective value, exact gradient ``(2,)`` by
-    (A/lambda, waves) and the outcomes."""
-    problem = Problem("sinusoid", objective, medium, length, frequency, points, frames)
-    return problem(params)[:3]
-
-
-def _gradient_check(fun, x, grad, step=1e-4):
-    """Relative error ``|g - g_fd| / |g_fd|`` of the exact gradient against central
-    differences, Richardson-extrapolated (steps ``step`` and ``step/2`` times
-    ``max(|x_j|, 0.1)``: relative to x, absolute near zero coefficients)."""
-    import numpy as np
-
-    def central(h):
-        fd = np.empty(len(x))
-        for j in range(len(x)):
-            e = np.zeros(len(x))
-            e[j] = h * max(abs(x[j]), 0.1)
-            fd[j] = (fun(x + e) - fun(x - e)) / (2 * e[j])
-        return fd
-
-    fd = (4 * central(step / 2) - central(step)) / 3
-    return float(np.linalg.norm(grad - fd) / np.linalg.norm(fd))
-
-
-def projected_gradient(x, grad, bounds):
-    """The gradient of a minimisation with the components that push out of an active
-    bound zeroed (the KKT residual of a box-constrained problem)."""
-    import numpy as np
-
-    g = np.array(grad, dtype=float)
-    for j, (lo, hi) in enumerate(bounds):
-        if (x[j] <= lo and g[j] > 0) or (x[j] >= hi and g[j] < 0):
-            g[j] = 0.0
-    return g
-
-
-#: A projected gradient (of the dimensionless objective) this small is a stationary point
-#: even when L-BFGS-B's line search stopped first: the objective then changes by round-off
-#: only (ABNORMAL termination, common with gtol = 1e-10).
-STATIONARY = 1e-6
-
-
-def _converged(res, projected) -> bool:
-    """L-BFGS-B's own verdict, or its line search stopped at round-off at a stationary
-    point (projected gradient norm below :data:`STATIONARY`)."""
-    import numpy as np
-
-    stalled = "ABNORMAL" in str(res.message) and np.linalg.norm(projected) < STATIONARY
-    return bool(res.success or stalled)
-
-
-def _starts(bounds, start, count, seed, constraints=None):
-    """``count`` starting points: ``start``, then points uniform in the bounds. Where
-    linear constraints ``G x + h >= 0`` are given, a draw d is pulled towards the
-    middle c of the bounds (a constant stroke: zero joint angles, mid-range arms) to
-    ``c + s (d - c)``, s 0.9 of the largest feasible (at most 1)."""
-    import numpy as np
-
-    rng = np.random.default_rng(seed)
-    lo, hi = np.array(bounds, dtype=float).T
-    points = [np.array(start, dtype=float)]
-    for _ in range(count - 1):
-        x = rng.uniform(lo, hi)
-        if constraints is not None:
-            g, h = constraints
-            c = 0.5 * (lo + hi)
-            slack, move = g @ c + h, g @ (x - c)
-            out = move < 0
-            largest = np.min(slack[out] / -move[out]) if out.any() else np.inf
-            x = c + min(1.0, 0.9 * largest) * (x - c)
-        points.append(x)
-    return points
-
-
-def _minimize(fun, x0, bounds, constraints, o):
-    """L-BFGS-B within the box; SLSQP where linear constraints ``G x + h >= 0`` are given
-    (the three-link stroke's joint-angle bound at sampled times)."""
-    from scipy.optimize import minimize
-
-    if constraints is None:
-        options = {"maxiter": int(o["max_iterations"]), "gtol": o["tolerance"], "ftol": 1e-15}
-        return minimize(fun, x0, jac=True, method="L-BFGS-B", bounds=bounds, options=options)
-    g, h = constraints
-    res = minimize(
-        fun,
-        x0,
-        jac=True,
-        method="SLSQP",
-        bounds=bounds,
-        constraints=[{"type": "ineq", "fun": lambda x: g @ x + h, "jac": lambda x: g}],
-        options={"maxiter": int(o["max_iterations"]), "ftol": 1e-12},
-    )
-    res.jac = fun(res.x)[1]
-    return res
-
-
-def kkt_residual(x, grad, bounds, constraints=None, active=1e-9):
-    """The stationarity residual of a minimisation at x: :func:`projected_gradient`
-    within a box; with linear constraints ``G x + h >= 0`` as well, ``min_{mu >= 0}
-    |grad - sum_i mu_i G_i|`` over the constraints and bounds active at x (slack below
-    ``active`` relative), by non-negative least squares. Returns the residual vector."""
-    import numpy as np
-    from scipy.optimize import nnls
-
-    if constraints is None:
-        return projected_gradient(x, grad, bounds)
-    g, h = constraints
-    lo, hi = np.array(bounds, dtype=float).T
-    eye = np.eye(len(x))
-    rows = [g[g @ x + h <= active * np.abs(h).max()], eye[x - lo <= active * (hi - lo)]]
-    rows.append(-eye[hi - x <= active * (hi - lo)])
-    normals = np.vstack(rows)
-    if not len(normals):
-        return np.asarray(grad, dtype=float)
-    mu = nnls(normals.T, np.asarray(grad, dtype=float))[0]
-    return np.asarray(grad, dtype=float) - normals.T @ mu
 
 
 def _windings(x, o) -> int:
@@ -1001,29 +745,31 @@ def optimize(o: Options) -> TaskResult:
     )
     names = _names_and_bounds(o)[0]
     constraints = stroke_constraints(o) if stroke else _curvature(o)
-    history: list[float] = []
-
-    def fun(x):
-        value, grad = problem(x)[:2]
-        history.append(value)
-        return -value, -grad
-
-    runs = []
-    for x0 in _starts(bounds, start, int(o["starts"]), int(o["seed"]), constraints):
-        history.clear()
-        res = _minimize(fun, x0, bounds, constraints, o)
-        runs.append((x0, res, list(history)))
-    kept = runs
+    winds_once = None
     if stroke and o["objective"] in ("speed", "distance-per-cycle"):
         from ..solver.stroke_sensitivities import stroke_windings
 
-        kept = [r for r in runs if abs(stroke_windings(r[1].x, int(o["modes"]))) == 1] or runs
-    best_start, res, best_history = min(kept, key=lambda run: run[1].fun)
+        def winds_once(x):
+            return abs(stroke_windings(x, int(o["modes"]))) == 1
+
+    best = opt.optimize_gait(
+        problem,
+        bounds,
+        start,
+        starts=int(o["starts"]),
+        seed=int(o["seed"]),
+        constraints=constraints,
+        max_iterations=int(o["max_iterations"]),
+        tolerance=float(o["tolerance"]),
+        keep=winds_once,
+    )
+    res, runs, best_start, best_history = best.result, best.runs, best.start, best.history
     if at_power:  # the same shape at the frequency that spends --power (P ~ f^2)
         from dataclasses import replace
 
-        power = problem(res.x)[2].power
-        problem = replace(problem, frequency=problem.frequency * math.sqrt(o["power"] / power))
+        problem = replace(
+            problem, frequency=problem.frequency * math.sqrt(o["power"] / best.outcomes.power)
+        )
     value, grad, out, wave_speed = problem(res.x)
     pg = kkt_residual(res.x, -grad, bounds, constraints)
     warnings = []
@@ -1046,13 +792,13 @@ def optimize(o: Options) -> TaskResult:
         )
     elif touches:
         warnings.append("the wave's curvature reaches --max-curvature (the bound binds)")
-    converged = _converged(res, pg)
+    converged = opt.has_converged(res, pg)
     if not converged:
         warnings.append(f"L-BFGS-B did not converge: {res.message}")
     check = None
     if o["check_gradient"]:
         x0 = np.array(start, dtype=float)
-        check = _gradient_check(lambda x: problem(x)[0], x0, problem(x0)[1])
+        check = gradient_check(lambda x: problem(x)[0], x0, problem(x0)[1])
     summary = {
         "family": o["family"],
         "objective": o["objective"],
@@ -1075,7 +821,7 @@ def optimize(o: Options) -> TaskResult:
                 "start": [float(v) for v in x0],
                 "parameters": [float(v) for v in r.x],
                 "objective_value": float(-r.fun),
-                "converged": _converged(r, kkt_residual(r.x, r.jac, bounds, constraints)),
+                "converged": opt.has_converged(r, kkt_residual(r.x, r.jac, bounds, constraints)),
                 "iterations": int(r.nit),
                 **({"windings": _windings(r.x, o)} if stroke else {}),
             }
