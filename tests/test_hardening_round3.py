@@ -289,7 +289,7 @@ def test_a_drift_theory_faster_than_the_cells_is_null_with_a_warning():
         (["lamprey", "--duration", "1e308"], "'1e308' must be <= 600"),
         (["lamprey", "--drive", "1e308"], "'1e308' must be <= 100"),
         (["worm", "--duration", "1e308"], "mechanics steps"),
-        (["cilia", "--length", "1e-2"], "force nodes, more than the 3000 allowed"),
+        (["cilia", "--length", "1e-2"], "force nodes, more than the 60000 allowed"),
         (["bacterium", "--motor-rate", "1e308"], "'1e308' must be <= 100000"),
         (["bacterium", "--viscosity", "1e-308"], "'1e-308' must be >= 1e-06"),
         (["drag", "--semi-axes", "1e308,1"], "must all be at most 1000"),

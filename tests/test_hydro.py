@@ -621,6 +621,29 @@ def test_cilia_pump_only_with_an_asymmetric_beat():
         cilia_carpet(cilia=2, spacing=0.3e-6, **kwargs)
 
 
+def test_a_metachronal_row_by_gmres_is_the_dense_solve():
+    """Eight cilia with a phase lag (488 nodes, more than one preconditioner block):
+    GMRES on the matrix-free image-system product gives the dense LU's flow and power to
+    1e-8, each step's residual below 1e-8; a lag of half a period either way is the
+    same row; a lag changes what the row pumps."""
+    from undulate.hydro.pump import cilia_carpet
+
+    kwargs = {"cilia": 8, "spacing": 3e-6, "radius": 0.1e-6, "asymmetry": 0.6, "phases": 8}
+    dense = cilia_carpet(phase_lag=0.15, solver="dense", **kwargs)
+    gmres = cilia_carpet(phase_lag=0.15, solver="iterative", **kwargs)
+    assert dense["solver"] == "dense" and gmres["solver"] == "iterative"
+    assert gmres["flow_rate"] == pytest.approx(dense["flow_rate"], rel=1e-8)
+    assert gmres["power"] == pytest.approx(dense["power"], rel=1e-8)
+    assert max(gmres["gmres_residuals"]) < 1e-8 and max(gmres["gmres_iterations"]) > 1
+    assert dense["gmres_iterations"] is None
+    two = {"cilia": 2, "spacing": 3e-6, "radius": 0.2e-6, "phases": 8}
+    ahead, behind = (cilia_carpet(phase_lag=v, **two) for v in (0.5, -0.5))
+    assert ahead["flow_rate"] == pytest.approx(behind["flow_rate"], rel=1e-12)
+    assert abs(dense["flow_rate"] / cilia_carpet(phase_lag=0.0, **kwargs)["flow_rate"] - 1) > 1e-3
+    with pytest.raises(ParameterError, match="phase lag"):
+        cilia_carpet(phase_lag=0.7)
+
+
 def test_pump_and_cilia_commands():
     import json
 
@@ -647,6 +670,18 @@ def test_pump_and_cilia_commands():
     assert result["flow_rate_per_width"] > 0 and result["units"]["flow_rate_per_width"] == "m2 s-1"
     bad = runner.invoke(main, ["cilia", "--beat-asymmetry", "1.5"])
     assert bad.exit_code == 2 and "beat-asymmetry" in bad.output
+    lagged = json.loads(
+        runner.invoke(
+            main,
+            ["cilia", "--cilia", "3", "--radius", "0.2e-6", "--phases", "8", "--phase-lag",
+             "0.1", "--solver", "iterative", "--json"],
+        ).output
+    )  # fmt: skip
+    assert lagged["solver"] == "iterative" and len(lagged["gmres_iterations"]) == 8
+    assert lagged["phase_lag"] == 0.1 and lagged["nodes"] == 3 * 31
+    assert lagged["units"]["gmres_residuals"] == "1" and max(lagged["gmres_residuals"]) < 1e-8
+    many = runner.invoke(main, ["cilia", "--cilia", "100", "--solver", "dense"])
+    assert many.exit_code == 2 and "--solver iterative" in many.output
 
 
 def test_H17_H18_taylor_sheet_fourth_order_coefficient():

@@ -96,9 +96,8 @@ def test_the_solver_choice_and_its_refusals():
     assert choose_solver("auto", MODEL, ITERATIVE_NODES) == "dense"
     assert choose_solver("auto", MODEL, ITERATIVE_NODES + 1) == "iterative"
     wall = RegularizedStokeslets(MU, wall=True)
-    assert choose_solver("auto", wall, 10 * ITERATIVE_NODES) == "dense"
-    with pytest.raises(ParameterError, match="not above a wall"):
-        choose_solver("iterative", wall, 100)
+    assert choose_solver("auto", wall, 10 * ITERATIVE_NODES) == "iterative"
+    assert choose_solver("iterative", wall, 100) == "iterative"
     with pytest.raises(ParameterError, match="not the sbt model"):
         choose_solver("iterative", SlenderBody(MU), 100)
     with pytest.raises(ParameterError, match="solver must be one of"):
@@ -119,7 +118,7 @@ def test_drag_solver_option_reports_gmres_in_the_json():
     assert abs(dense["force_axial"] / d["force_axial"] - 1) < 1e-7
     refused = runner.invoke(main, ["drag", "--hydro", "sbt", "--solver", "iterative"])
     assert refused.exit_code == 2
-    assert "--solver iterative is for regularized Stokeslets in free space" in refused.output
+    assert "--solver iterative is for regularized Stokeslets, not the sbt model" in refused.output
     big = runner.invoke(main, [*base, "--nodes", "9000", "--solver", "dense"])
     assert big.exit_code == 2 and "GB" in big.output
     bad = runner.invoke(main, [*base, "--solver", "lu"])
@@ -142,3 +141,23 @@ def test_free_swimming_by_gmres_equals_the_dense_saddle_solve():
     scale = np.abs(dense.forces).max()
     np.testing.assert_allclose(iterative.forces, dense.forces, rtol=0, atol=1e-6 * scale)
     assert iterative.residual_force < 1e-8 and iterative.residual_torque < 1e-8
+
+
+def test_above_a_wall_the_operator_is_the_dense_image_mobility_and_gmres_its_solve():
+    """The matrix-free product with each blob's image system equals the dense Blake
+    mobility's (round-off), GMRES on it the dense solve (1e-8); no fmm product there."""
+    wall = RegularizedStokeslets(MU, wall=True)
+    s = np.linspace(0.0, 1.0, 81)
+    points = np.column_stack([3e-6 * s, 1e-6 * np.sin(2 * np.pi * s), 0.4e-6 + 2e-6 * s])
+    body = Filament(points, 0.06e-6).discretised()
+    op = StokesletOperator(body, wall)
+    f = np.random.default_rng(3).normal(size=3 * len(body.weights))
+    dense = wall.mobility(body)
+    assert np.abs(op.matvec(f) - dense @ f).max() < 1e-12 * np.abs(dense @ f).max()
+    rhs = np.tile([1e-6, 0.0, 0.0], len(body.weights))
+    solved = solve_mobility(body, wall, rhs)
+    exact = np.linalg.solve(dense, rhs)
+    assert np.abs(solved.forces - exact).max() < 1e-7 * np.abs(exact).max()
+    assert max(solved.residuals) < 1e-8
+    with pytest.raises(Exception, match="fmm product is for free space"):
+        StokesletOperator(body, wall, "fmm")

@@ -159,7 +159,8 @@ def near_velocity(x, g, eps, start, neighbour, out):
 
 class StokesletOperator:
     """``f -> A f`` for regularized Stokeslets at the nodes of ``body`` in ``model``
-    (free space), without the dense matrix; counts its products in ``products``.
+    (free space, or above the wall z = 0 with each blob's image system: the ``direct``
+    product only), without the dense matrix; counts its products in ``products``.
 
     ``tolerance`` is the relative error asked of an ``fmm`` product (the near cutoff
     follows from it, :func:`near_cutoff`, unless ``cutoff`` in blob sizes is given);
@@ -173,14 +174,23 @@ class StokesletOperator:
         cutoff: float | None = None,
         tolerance: float = 1e-8,
     ):
-        if not isinstance(model, RegularizedStokeslets) or model.wall:
-            raise InputError("the iterative path is for regularized Stokeslets in free space")
+        if not isinstance(model, RegularizedStokeslets):
+            raise InputError("the iterative path is for regularized Stokeslets")
         if product not in PRODUCTS:
             raise ParameterError(f"product must be one of {PRODUCTS}, got {product!r}")
+        if model.wall and product == "fmm":
+            raise InputError(
+                "the fmm product is for free space: above a wall use the direct product"
+            )
         if product == "fmm" and not fmm_available():
             raise InputError("the fmm product needs fmm3dpy (pip install 'undulate[fast]')")
         self.eps = np.ascontiguousarray(model.blobs(body), dtype=float)
         self.x = np.ascontiguousarray(body.nodes, dtype=float)
+        self.wall = bool(model.wall)
+        if self.wall:
+            from .models import require_above_wall
+
+            require_above_wall(self.x, "node")
         self.w = np.asarray(body.weights, dtype=float)
         self.mu = model.viscosity
         self.product, self.tolerance = product, tolerance
@@ -213,7 +223,9 @@ class StokesletOperator:
         self.products += 1
         g = np.ascontiguousarray(-(self.w[:, None] * np.asarray(f, float).reshape(-1, 3)))
         out = np.empty_like(g)
-        if self.product == "direct":
+        if self.wall:
+            kernels.blake_velocity(self.x, self.x, g, self.eps, out)
+        elif self.product == "direct":
             direct_velocity(self.x, g, self.eps, out)
         else:
             out = self._fmm(g)
@@ -266,7 +278,8 @@ class StokesletOperator:
             else:
                 extended = own
             sub = np.empty((3 * len(extended), 3 * len(extended)))
-            kernels.stokeslet_mobility(self.x[extended], self.w[extended], self.eps[extended], sub)
+            block_mobility = kernels.blake_mobility if self.wall else kernels.stokeslet_mobility
+            block_mobility(self.x[extended], self.w[extended], self.eps[extended], sub)
             rows = (3 * extended[:, None] + np.arange(3)).ravel()
             # double precision: single-precision factors (half the memory) took 36 instead
             # of 23 iterations on a sphere of 2000 nodes; 1.7 GB at 20000 nodes

@@ -186,17 +186,31 @@ def cilia_carpet(
     segments: int | None = None,
     phases: int = 60,
     beat=None,
+    phase_lag: float = 0.0,
+    solver: str = "dense",
 ) -> dict:
-    """A row of ``cilia`` cilia along y, ``spacing`` apart, beating in phase in the x-z
-    plane above the wall z = 0 (regularized Stokeslets with the wall's images, blob
-    sqrt(e) radius, all hydrodynamic interactions; ``segments`` defaults to the fewest
-    no coarser than the blob), stepped through the phases of :func:`beat_phases`.
+    """A row of ``cilia`` cilia along y, ``spacing`` apart, beating in the x-z plane above
+    the wall z = 0 (regularized Stokeslets with the wall's images, blob sqrt(e) radius,
+    all hydrodynamic interactions; ``segments`` defaults to the fewest no coarser than
+    the blob), each ``phase_lag`` periods behind its neighbour at -y (a metachronal wave
+    along +y; 0: all in phase), stepped through the phases of :func:`beat_phases` (in
+    phase) or ``phases`` steps uniform in time (with a lag, when the cilia are in
+    different strokes at once). ``solver`` (``dense``, ``iterative`` or ``auto``,
+    :func:`~undulate.hydro.solve.choose_solver`) solves each step's mobility by LU or by
+    preconditioned GMRES on the matrix-free image-system product, started from the last
+    step's forces.
+
     Returns the mean ``flow_rate`` (m^3/s, along x), ``flow_rate_per_width`` (m^2/s,
-    over the row's width ``cilia x spacing``), ``power`` (W), ``efficiency``, the
-    ``phases`` (steps) used, per-step ``flow_rates`` (m^3/s) and the sampled phases
-    ``phase`` (periods)."""
-    if not (isinstance(cilia, (int, np.integer)) and 1 <= cilia <= 200):
-        raise ParameterError(f"cilia must be an integer from 1 to 200, got {cilia!r}")
+    over the row's width ``cilia x spacing``), ``flow_rate_per_cilium`` (m^3/s),
+    ``power`` (W), ``efficiency``, the ``phases`` (steps) used, per-step ``flow_rates``
+    (m^3/s), the sampled phases ``phase`` (periods), the ``solver`` used and, by GMRES,
+    the iterations and final relative residual of each step."""
+    from .solve import choose_solver
+
+    if not (isinstance(cilia, (int, np.integer)) and 1 <= cilia <= 1000):
+        raise ParameterError(f"cilia must be an integer from 1 to 1000, got {cilia!r}")
+    if not (np.isfinite(phase_lag) and -0.5 <= phase_lag <= 0.5):
+        raise ParameterError(f"phase lag must be within [-0.5, 0.5] periods, got {phase_lag!r}")
     require_positive("spacing", spacing)
     require_positive("radius", radius)
     require_positive("frequency", frequency)
@@ -207,17 +221,33 @@ def cilia_carpet(
     if segments is None:
         segments = int(np.ceil(length / (model.blob_factor * radius)))
     base_height = model.blob_factor * radius  # the first node clears the wall
-    phase = beat_phases(phi, phases)
+    phase = beat_phases(phi, phases) if phase_lag == 0 else np.linspace(0.0, 1.0, phases + 1)
     phases = len(phase) - 1
     bases = [(0.0, (k - 0.5 * (cilia - 1)) * spacing, base_height) for k in range(cilia)]
-    shapes = np.stack([cilium_shapes(phi, length, b, segments, phase) for b in bases], axis=1)
+    shapes = np.stack(
+        [
+            cilium_shapes(phi, length, b, segments, phase - k * phase_lag)
+            for k, b in enumerate(bases)
+        ],
+        axis=1,
+    )
     dt = np.diff(phase) / frequency
+    chosen = choose_solver(solver, model, cilia * segments)
     flow, power = np.zeros(phases), np.zeros(phases)
+    iterations, residuals, f = [], [], None
     for k in range(phases):
         nodes, velocities = _carpet_nodes(shapes[k], shapes[k + 1], radius)
-        A = model.mobility(nodes)
-        f = np.linalg.solve(A, velocities.ravel() / dt[k]).reshape(-1, 3)
-        g = -nodes.weights[:, None] * f  # on the fluid, N
+        rhs = velocities.ravel() / dt[k]
+        if chosen == "dense":
+            f = np.linalg.solve(model.mobility(nodes), rhs)
+        else:
+            from .iterative import solve_mobility
+
+            solved = solve_mobility(nodes, model, rhs, x0=f)
+            f = solved.forces
+            iterations.append(solved.iterations[0])
+            residuals.append(solved.residuals[0])
+        g = -nodes.weights[:, None] * f.reshape(-1, 3)  # on the fluid, N
         flow[k] = wall_flow_rate(g, nodes.nodes[:, 2], viscosity)
         power[k] = float(np.sum(g * velocities / dt[k]))
     q, p = float(np.sum(flow * dt) * frequency), float(np.sum(power * dt) * frequency)
@@ -225,12 +255,17 @@ def cilia_carpet(
         "cilia": cilia,
         "flow_rate": q,
         "flow_rate_per_width": q / (cilia * spacing),
+        "flow_rate_per_cilium": q / cilia,
         "power": p,
         "efficiency": viscosity * q**2 / (p * length**3) if p > 0 else None,
         "phases": phases,
+        "phase_lag": float(phase_lag),
         "flow_rates": flow,
         "phase": phase,
         "shapes": shapes,
+        "solver": chosen,
+        "gmres_iterations": iterations or None,
+        "gmres_residuals": residuals or None,
     }
 
 

@@ -100,11 +100,10 @@ def choose_solver(solver: str, model, nodes: int) -> str:
     ``nodes`` nodes in ``model``; refuses ``iterative`` where it does not apply."""
     if solver not in SOLVERS:
         raise ParameterError(f"solver must be one of {SOLVERS}, got {solver!r}")
-    applies = isinstance(model, RegularizedStokeslets) and not model.wall
+    applies = isinstance(model, RegularizedStokeslets)
     if solver == "iterative" and not applies:
-        where = "above a wall" if getattr(model, "wall", False) else f"the {model.name} model"
         raise ParameterError(
-            f"--solver iterative is for regularized Stokeslets in free space, not {where}: "
+            f"--solver iterative is for regularized Stokeslets, not the {model.name} model: "
             "use --solver dense"
         )
     if solver == "auto":

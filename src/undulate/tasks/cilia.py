@@ -10,13 +10,19 @@ UNITS = {
     "cilia": "1",
     "flow_rate": "m3 s-1",
     "flow_rate_per_width": "m2 s-1",
+    "flow_rate_per_cilium": "m3 s-1",
     "power": "W",
     "efficiency": "1",
     "phases": "1",
+    "phase_lag": "1",
+    "solver": "1",
+    "nodes": "1",
+    "gmres_iterations": "1",
+    "gmres_residuals": "1",
 }
 
 PARAMS = (
-    Param("count", Number(low=1, high=200, integer=True), 1, flag="--cilia"),
+    Param("count", Number(low=1, high=1000, integer=True), 1, flag="--cilia"),
     Param(
         "spacing",
         LENGTH,
@@ -51,19 +57,47 @@ PARAMS = (
         "effective and recovery strokes (rounded up to even), uniform in phase within each.",
     ),
     Param(
+        "phase_lag",
+        Number(low=-0.5, high=0.5),
+        0.0,
+        "Periods each cilium lags its neighbour at -y: a metachronal wave along the row "
+        "(+y), across the beat's x-z plane (diaplectic; its sign picks the handedness); 0: "
+        "all in phase. With a lag the beat is sampled uniformly in time.",
+        unit="1",
+    ),
+    Param(
         "hydro",
         Choice(("stokeslets",)),
         "stokeslets",
         "Regularized Stokeslets with the wall's image system (the only model with a wall).",
     ),
+    Param(
+        "solver",
+        Choice(("auto", "dense", "iterative")),
+        "auto",
+        "dense: LU of the mobility at every step; iterative: GMRES on the matrix-free "
+        "image-system product (block preconditioner, each step started from the last "
+        "one's forces); auto: iterative above 6000 nodes.",
+    ),
 )
 
 #: The keys of :func:`~undulate.hydro.pump.cilia_carpet`'s result that the summary keeps.
-SUMMARY_KEYS = ("cilia", "flow_rate", "flow_rate_per_width", "power", "efficiency", "phases")
+SUMMARY_KEYS = (
+    "cilia",
+    "flow_rate",
+    "flow_rate_per_width",
+    "flow_rate_per_cilium",
+    "power",
+    "efficiency",
+    "phases",
+    "phase_lag",
+    "solver",
+)
 
-#: Most force nodes in all (cilia x segments no coarser than the blob): a dense
-#: 9000 x 9000 system solved at every phase.
-MAX_NODES = 3000
+#: Most force nodes in all (cilia x segments no coarser than the blob) for the dense
+#: solve (a 9000 x 9000 system at every phase) and for the iterative one (O(N^2) work per
+#: product, O(N) memory).
+MAX_NODES = {"dense": 3000, "iterative": 60000}
 #: Widest spacing, in cilium lengths.
 MAX_SPACING = 1000.0
 
@@ -83,7 +117,6 @@ def check_cilium(o: Options) -> None:
     its row spread beyond :data:`MAX_SPACING` lengths, or more than :data:`MAX_NODES`
     force nodes (or the memory) for the dense solve."""
     from ..errors import require_memory
-    from ..hydro.models import MATCHED_BLOB
 
     length, radius = o["length"], o["radius"]
     if 2 * radius >= length:
@@ -96,23 +129,44 @@ def check_cilium(o: Options) -> None:
             f"--spacing {o['spacing']:g} m is more than {MAX_SPACING:g} cilium lengths: "
             "cilia so far apart do not interact (run one)"
         )
-    nodes = o["count"] * -(-length // (MATCHED_BLOB * radius))
-    if nodes > MAX_NODES:
+    nodes = _nodes(o)
+    solver = _solver(o, nodes)
+    if nodes > MAX_NODES[solver]:
+        way_out = "" if solver == "iterative" else ", or --solver iterative"
         raise ParameterError(
             f"{'one cilium' if o['count'] == 1 else str(o['count']) + ' cilia'} of --length "
             f"{length:g} m and --radius {radius:g} m need "
-            f"{nodes:.0f} force nodes, more than the {MAX_NODES} allowed: use fewer, "
-            "shorter or thicker cilia"
+            f"{nodes:.0f} force nodes, more than the {MAX_NODES[solver]} allowed with "
+            f"--solver {solver}: use fewer, shorter or thicker cilia{way_out}"
         )
-    require_memory(4 * 8.0 * (3 * nodes) ** 2, "the cilia's mobility matrix")
+    if solver == "dense":
+        require_memory(4 * 8.0 * (3 * nodes) ** 2, "the cilia's mobility matrix")
+
+
+def _nodes(o: Options) -> int:
+    """Force nodes of all the cilia: segments no coarser than the blob (sqrt(e) radius)."""
+    from ..hydro.models import MATCHED_BLOB
+
+    return int(o["count"] * -(-o["length"] // (MATCHED_BLOB * o["radius"])))
+
+
+def _solver(o: Options, nodes: float) -> str:
+    """The solver --solver names, ``auto`` resolved by the node count."""
+    from ..hydro.solve import ITERATIVE_NODES
+
+    if o["solver"] != "auto":
+        return o["solver"]
+    return "iterative" if nodes > ITERATIVE_NODES else "dense"
 
 
 def cilia(o: Options) -> TaskResult:
     """Beat a row of cilia above a no-slip wall: the mean flow rate they pump, their
-    power and efficiency (:func:`~undulate.hydro.pump.cilia_carpet`)."""
+    power and efficiency (:func:`~undulate.hydro.pump.cilia_carpet`), by the dense or
+    the iterative solver, with GMRES's counters."""
     from ..hydro.pump import cilia_carpet
 
     check_cilium(o)
+    nodes = _nodes(o)
     result = cilia_carpet(
         cilia=int(o["count"]),
         spacing=o["spacing"],
@@ -123,8 +177,14 @@ def cilia(o: Options) -> TaskResult:
         viscosity=o["viscosity"],
         frequency=o["frequency"],
         phases=int(o["phases"]),
+        phase_lag=float(o["phase_lag"]),
+        solver=_solver(o, nodes),
     )
     summary = {k: result[k] for k in SUMMARY_KEYS}
+    summary["nodes"] = nodes
+    its, res = result["gmres_iterations"], result["gmres_residuals"]
+    summary["gmres_iterations"] = None if its is None else [int(i) for i in its]
+    summary["gmres_residuals"] = None if res is None else [float(r) for r in res]
     return finish("cilia", summary, UNITS)
 
 
