@@ -665,3 +665,181 @@ def test_filament_magnetic_refusals(args, message):
     result = CliRunner().invoke(main, ["filament", *args])
     assert result.exit_code == 2 and message in result.output, result.output
     assert len([ln for ln in result.output.splitlines() if ln.strip()]) == 1
+
+
+# --- non-local drag: regularized Stokeslets, free space and above a wall ---------------
+
+
+class _LocalAsDense:
+    """Local drag written as a dense resistance (block-diagonal ``w_i C_i``): through the
+    Python stepper of the non-local drag it must repeat the compiled local steps."""
+
+    wall = False
+
+    def __init__(self, viscosity, radius, length):
+        from undulate.media import slender_body_coefficients
+
+        self.viscosity, self.radius = viscosity, radius
+        self.c_par, self.c_perp = slender_body_coefficients(viscosity, radius, length)
+
+    def check_resolution(self, length, segments):
+        pass
+
+    def resistance(self, r, w):
+        from undulate.elastic import kernels
+
+        C = np.empty((len(r), 2, 2))
+        kernels.drag_tensors(np.ascontiguousarray(r), self.c_par, self.c_perp, C)
+        D = np.zeros((2 * len(r), 2 * len(r)))
+        for i in range(len(r)):
+            D[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = w[i] * C[i]
+        return D
+
+
+@pytest.mark.parametrize(
+    "drive, amplitude, kw",
+    [
+        ("angle", 0.3, {}),
+        ("transverse", 0.1 * L, {}),
+        ("moment-wave", 3 * A / L, {"head_drag": HEAD}),
+        ("moment-wave", 3 * A / L, {"tethered": True}),
+        ("magnetic", 0.5 * B_X, {"head_drag": HEAD, "magnetization": MOMENT, "static_field": B_X}),
+    ],
+)
+def test_the_dense_drag_stepper_repeats_the_compiled_local_steps(drive, amplitude, kw):
+    fake = _LocalAsDense(1e-3, 0.05e-6, L)
+    f = frequency(4.0)
+    local = ElasticFilament(
+        L, A, fake.c_par, fake.c_perp, drive=drive, amplitude=amplitude, frequency=f,
+        segments=16, **kw,
+    )  # fmt: skip
+    dense = ElasticFilament(
+        L, A, drive=drive, amplitude=amplitude, frequency=f, segments=16, hydro=fake, **kw
+    )
+    one, two = (
+        local.beat(periods=3, steps_per_period=60),
+        dense.beat(periods=3, steps_per_period=60),
+    )
+    assert np.abs(one.frames - two.frames).max() < 1e-13 * L
+    assert two.power == pytest.approx(one.power, rel=1e-10)
+    assert two.speed == pytest.approx(one.speed, rel=1e-8, abs=1e-14 * L * f)
+
+
+def _stokeslet_filament(sp=3.0, segments=32, wall=False, gap=None, amplitude=1e-2, **kw):
+    from undulate.elastic.hydrodynamic import StokesletDrag
+    from undulate.media import slender_body_coefficients
+
+    radius = 0.2e-6  # blob 0.33 um: 31 segments on 10 um
+    c_perp = slender_body_coefficients(1e-3, radius, L)[1]
+    f = sp**4 * A / (c_perp * L**4) / (2 * np.pi)
+    hydro = StokesletDrag(1e-3, radius, wall=wall, gap=gap)
+    return ElasticFilament(
+        L, A, drive="angle", amplitude=amplitude, frequency=f, segments=segments, hydro=hydro,
+        **kw,
+    )  # fmt: skip
+
+
+def test_stokeslet_drag_keeps_the_energy_balance_and_is_near_slender_body_rft():
+    """With every hydrodynamic interaction: power in = dissipation to O(dt^2); the
+    thrust at small amplitude within 3% of the local theory with slender-body theory's
+    own local coefficients (the non-local part is a correction of a few per cent at
+    a/L = 0.02), and closer as the steps shrink."""
+    balance = []
+    for steps in (50, 100):
+        f = _stokeslet_filament(amplitude=1e-2)
+        b = f.beat(periods=4, steps_per_period=steps)
+        balance.append(abs(b.power / b.dissipation - 1))
+        assert b.counters["failed_steps"] == 0
+    assert balance[1] < 3e-3 and balance[0] / balance[1] > 3
+    linear = theory.filament_linear_thrust(L, A, f.c_par, f.c_perp, f.frequency, "angle", 1e-2)
+    assert b.thrust == pytest.approx(linear, rel=0.03)
+
+
+def test_a_wall_adds_drag_and_a_symmetric_drive_pumps_nothing():
+    """Standing on a wall a stiff filament's drive (Sp 1: nearly a rigid pivot) does more
+    work the closer the wall (a floppier one need not: the drag also shortens its beat);
+    a drive whose negative is itself half a period later pumps nothing along the wall
+    (mirror symmetry: y -> -y maps the flow to minus itself), to the solver's accuracy."""
+    free = _stokeslet_filament(sp=1.0, amplitude=0.3).beat(periods=3, steps_per_period=60)
+    far, near = (
+        _stokeslet_filament(sp=1.0, wall=True, gap=g, amplitude=0.3).beat(
+            periods=3, steps_per_period=60
+        )
+        for g in (3 * L, 0.4e-6)
+    )
+    assert free.power < far.power < near.power
+    assert far.power == pytest.approx(free.power, rel=0.05)
+    f = _stokeslet_filament(sp=2.0, wall=True, amplitude=0.3)
+    b = f.beat(periods=3, steps_per_period=60)
+    pumped = f.pumped.mean()  # the last period's steps
+    scale = b.dissipation / (1e-3 * 2 * np.pi * f.frequency) / L  # a volume flux's scale
+    assert abs(pumped) < 1e-6 * scale
+    with pytest.raises(Exception, match="coarser than the blob"):
+        _stokeslet_filament(segments=16)
+
+
+def test_an_elastic_cilium_on_a_wall_pumps_and_a_stiff_one_does_not():
+    """A clamped filament standing on the wall, its base turned by theta0 (sin wt + b
+    sin 2wt) (the two half-strokes unequal in time): at Sp 2 the elastic beat pumps
+    along the wall, odd in b (the mirror image), converged in the steps and periods; a
+    stiff one (Sp 0.5) moves nearly as a rigid pivot, a reciprocal stroke, whose flow is
+    the time discretisation's alone, falling as steps^-2 (the scallop theorem)."""
+
+    def pumped(sp, harmonic, steps, periods=4):
+        f = _stokeslet_filament(sp=sp, wall=True, amplitude=0.5, harmonic=harmonic)
+        f.beat(periods=periods, steps_per_period=steps)
+        return f.pumped.mean() / (L**3 * f.frequency)
+
+    elastic = pumped(2.0, 0.5, 80)
+    assert abs(elastic) > 1e-3
+    assert pumped(2.0, -0.5, 80) == pytest.approx(-elastic, rel=1e-3)
+    assert pumped(2.0, 0.5, 160, periods=6) == pytest.approx(elastic, rel=0.01)
+    stiff = [pumped(0.5, 0.5, n) for n in (80, 160)]
+    assert stiff[0] / stiff[1] == pytest.approx(4.0, rel=0.1)
+    assert abs(stiff[1]) < 0.1 * abs(elastic)
+
+
+def test_a_second_harmonic_adds_its_own_linear_thrust():
+    """theta0 (sin wt + b sin 2wt) at small amplitude: the thrust is the sum of the two
+    harmonics' linear thrusts (their cross terms average to zero), as the command's
+    theory_thrust says."""
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    args = ["filament", "--amplitude", "2e-3", "--second-harmonic", "0.7", "--length", "1e-5"]
+    args += ["--bending-stiffness", "1e-21", "--frequency", "500", "--segments", "48", "--json"]
+    out = json.loads(CliRunner().invoke(main, args).stdout)
+    assert out["thrust"] == pytest.approx(out["theory_thrust"], rel=5e-3)
+    one = theory.filament_linear_thrust(1e-5, 1e-21, 1e-3, 1.7e-3, 500.0, "angle", 2e-3)
+    assert out["theory_thrust"] > 1.2 * one
+
+
+def test_filament_command_stokeslets_above_a_wall():
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+    from undulate.summary import missing_units
+
+    args = ["filament", "--hydro", "stokeslets", "--radius", "0.2e-6", "--length", "1e-5"]
+    args += ["--segments", "32", "--wall-gap", "0.33e-6", "--amplitude", "0.5"]
+    args += ["--second-harmonic", "0.5", "--periods", "4", "--steps-per-period", "80"]
+    args += ["--bending-stiffness", "1e-21", "--frequency", "200", "--json"]
+    printed = CliRunner().invoke(main, args)
+    assert printed.exit_code == 0, printed.output
+    out = json.loads(printed.stdout)
+    assert missing_units(out) == [] and out["hydro"] == "stokeslets"
+    assert out["flow_rate"] != 0 and out["units"]["flow_rate"] == "m3 s-1"
+    assert out["wall_gap"] == 0.33e-6 and out["second_harmonic"] == 0.5
+    for bad, message in (
+        (["--radius", "1e-7"], "--hydro stokeslets"),
+        (["--hydro", "stokeslets", "--c-par", "1e-3"], "--c-par"),
+        (["--hydro", "stokeslets", "--segments", "8"], "coarser than the blob"),
+        (["--drive", "angle", "--viscosity", "2e-3"], "--viscosity"),
+    ):
+        result = CliRunner().invoke(main, ["filament", *bad])
+        assert result.exit_code == 2 and message in result.output, result.output

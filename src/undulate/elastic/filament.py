@@ -176,6 +176,17 @@ class ElasticFilament:
         Magnetic drive: M (A m) of a permanent magnet, chi (A m / T) of an induced one.
     static_field : float
         Magnetic drive: B_x (T), the field along the rest axis (>= 0).
+    hydro : StokesletDrag or None
+        Non-local drag instead of local (:class:`undulate.elastic.hydrodynamic.
+        StokesletDrag`: regularized Stokeslets, free space or above a wall); then
+        ``c_par``, ``c_perp`` are slender-body theory's local coefficients of the same
+        filament (:func:`undulate.media.slender_body_coefficients`), used for the sperm
+        number and the step's scaling only. A head's drag stays local.
+    harmonic : float
+        Angle and transverse drives: the drive is ``amplitude (sin(omega t) + harmonic
+        sin(2 omega t))``, in [-1, 1] (0: a sinusoid, whose two half-strokes are mirror
+        images; otherwise they differ in time, as a cilium's effective and recovery
+        strokes).
     """
 
     def __init__(
@@ -198,7 +209,21 @@ class ElasticFilament:
         magnet: str = "permanent",
         magnetization: float = 0.0,
         static_field: float = 0.0,
+        hydro=None,
+        harmonic: float = 0.0,
     ):
+        self.hydro = hydro
+        if not (np.isfinite(harmonic) and abs(harmonic) <= 1):
+            raise ParameterError(f"harmonic must be within [-1, 1], got {harmonic!r}")
+        if harmonic and drive not in FILAMENT_DRIVES:
+            raise ParameterError("a second harmonic applies to the angle and transverse drives")
+        self.harmonic = float(harmonic)
+        if hydro is not None:
+            from ..media import slender_body_coefficients
+
+            if medium is not None or c_par is not None or c_perp is not None:
+                raise ParameterError("give hydro or the local drag (c_par, c_perp, medium)")
+            c_par, c_perp = slender_body_coefficients(hydro.viscosity, hydro.radius, length)
         if medium is not None:
             if c_par is not None or c_perp is not None:
                 raise ParameterError("give c_par and c_perp or a medium, not both")
@@ -236,6 +261,8 @@ class ElasticFilament:
         self.segments = int(segments)
         self.tolerance = require_positive("tolerance", tolerance)
         self.max_iterations = int(max_iterations)
+        if hydro is not None:
+            hydro.check_resolution(self.length, self.segments)
         self.reset()
 
     def _set_magnet(self, drive, magnet, magnetization, static_field) -> None:
@@ -316,13 +343,11 @@ class ElasticFilament:
         dt = require_positive("time step", dt)
         diag = np.empty((steps, kernels.DIAGNOSTICS))
         frames = np.empty((steps // stride if stride else 0, self.segments + 1, 2))
-        if self.drive in FREE_DRIVES:
-            magnetic = self.drive == "magnetic"
-            kind = kernels.NOT_MAGNETIC
-            if magnetic:
-                kind = kernels.PERMANENT if self.magnet == "permanent" else kernels.INDUCED
-            by = self.amplitude if magnetic else 0.0
-            field = (int(kind), self.magnetization, self.static_field, by)
+        if self.hydro is not None:
+            failed = self._step_hydrodynamic(dt, steps, diag, frames, stride)
+        elif self.drive in FREE_DRIVES:
+            field = self._magnet_field()
+            magnetic = field[0] != kernels.NOT_MAGNETIC
             failed = kernels.run_steps_free(
                 self.positions,
                 self.previous,
@@ -351,6 +376,108 @@ class ElasticFilament:
         self._count(steps, dt, diag, failed)
         return diag, frames
 
+    def _magnet_field(self):
+        """``(kind, strength, B_x, B_y)`` of the free kernels (no field unless magnetic)."""
+        from . import kernels
+
+        magnetic = self.drive == "magnetic"
+        kind = kernels.NOT_MAGNETIC
+        if magnetic:
+            kind = kernels.PERMANENT if self.magnet == "permanent" else kernels.INDUCED
+        by = self.amplitude if magnetic else 0.0
+        return (int(kind), self.magnetization, self.static_field, by)
+
+    def _step_hydrodynamic(self, dt, steps, diag, frames, stride) -> int:
+        """Advance ``steps`` steps with the dense drag of :attr:`hydro`
+        (:mod:`undulate.elastic.hydrodynamic`): the compiled assembly with its local drag
+        set to zero, plus ``D v`` and ``(alpha / dt) D``, solved densely; the same
+        diagnostics as the compiled steps, and the volume pumped along a wall per step
+        in ``self.pumped`` (m^3/s)."""
+        from . import kernels as K
+        from .hydrodynamic import band_to_dense
+
+        r, r_prev, mu = self.positions, self.previous, self.tensions_scaled
+        n, free = self.segments, self.drive in FREE_DRIVES
+        h, k, w = K._discretisation(r, self.bending_stiffness)
+        no_drag = np.zeros((n + 1, 2, 2))
+        guess, base = np.empty((n + 1, 2)), np.empty((n + 1, 2))
+        elastic, active = np.empty((n + 1, 2)), np.empty((n + 1, 2))
+        m, end = np.empty(n + 1), np.empty(6)
+        band = np.zeros((3 * n + 2 if free else 3 * n, K.WIDTH))
+        rhs = np.empty(band.shape[0])
+        first_node = 1 if (not free or self.tethered) else 0  # node 0 prescribed or pinned
+        nodes = np.arange(first_node, n + 1)
+        entries = (2 * nodes[:, None] + np.arange(2)).ravel()  # of D and v
+        # the nodes' rows: 3i + c (free: x, y, mu per node) or 3(i - 1) + 1 + c (driven)
+        first_row = 3 * nodes if free else 3 * (nodes - 1) + 1
+        rows = (first_row[:, None] + np.arange(2)).ravel()
+        field = self._magnet_field()
+        drive = K.ANGLE if self.drive == "angle" else K.TRANSVERSE
+        c_scale = self.c_perp
+        self.pumped = np.zeros(steps)
+        failures = 0
+        for step in range(steps):
+            t = self.time + (step + 1) * dt
+            bdf2 = not (self.steps_taken == 0 and step == 0)
+            alpha = 1.5 if bdf2 else 1.0
+            K._predict(r, r_prev, bdf2, guess, base)
+            D = self.hydro.resistance(guess, w)
+            S = c_scale * h * 1.5 / dt + 6.0 * k
+            if free:
+                K.active_moments(n, h, 0.0 if field[0] else self.amplitude, self.wavenumber,
+                                 self.omega, t, m)  # fmt: skip
+                now = (field[0], field[1], field[2], field[3] * np.sin(self.omega * t))
+                if self.tethered:
+                    guess[0] = 0.0
+            else:
+                K.driven_end(drive, self.amplitude, self.harmonic, self.omega, t, h, end)
+                guess[0] = end[:2]
+            iterations = 0
+            while True:
+                if free:
+                    K.assemble_free(
+                        guess, mu, no_drag, w, self.head_drag, alpha, base, dt, k, m, now, h,
+                        S, self.tethered, band, rhs, elastic, active,
+                    )  # fmt: skip
+                else:
+                    K.assemble(guess, mu, no_drag, w, alpha, base, dt, k, drive == K.ANGLE,
+                               end[4], h, S, band, rhs, elastic)  # fmt: skip
+                v = (alpha * guess - base) / dt
+                if not free:
+                    v[0] = end[2:4]
+                drag = (D @ v.ravel()).reshape(-1, 2)
+                rhs[rows] -= drag.ravel()[entries]
+                force_res, length_res = K._residual_norms(rhs, S, h, 2 if free else 0)
+                done = force_res < self.tolerance and length_res < self.tolerance
+                if done or iterations >= self.max_iterations:
+                    break
+                J = band_to_dense(band, K.BAND)
+                J[np.ix_(rows, rows)] += D[np.ix_(entries, entries)] * (alpha / dt)
+                delta = np.linalg.solve(J, rhs)
+                iterations += 1
+                if free:
+                    guess[:, 0] += delta[0::3]
+                    guess[:, 1] += delta[1::3]
+                    mu += delta[2::3]
+                else:
+                    mu += delta[0::3]
+                    guess[1:, 0] += delta[1::3]
+                    guess[1:, 1] += delta[2::3]
+            failures += not done
+            head = self.head_drag * v[0] if free else np.zeros(2)
+            fx, fy = -(drag.sum(axis=0) + head)
+            dissipation = float(np.sum(drag * v) + head @ v[0])
+            if free:
+                power = -float(np.sum(v * active))
+            else:
+                power = K.driven_end_power(guess, mu, end, drive == K.ANGLE, k, h, S, elastic,
+                                           drag[0, 0], drag[0, 1])  # fmt: skip
+            if self.hydro.wall:
+                self.pumped[step] = self.hydro.flow_rate(guess, drag)
+            K._record(diag, step, fx, fy, power, dissipation, iterations, force_res, length_res)
+            K._accept(r, r_prev, guess, frames, stride, step)
+        return failures
+
     def _step_driven_end(self, dt, steps, diag, frames, stride) -> int:
         from . import kernels
 
@@ -365,6 +492,7 @@ class ElasticFilament:
             self.steps_taken == 0,
             drive,
             self.amplitude,
+            self.harmonic,
             self.omega,
             self.bending_stiffness,
             self.c_par,

@@ -54,17 +54,20 @@ DIAGNOSTICS = 7
 
 
 @njit(cache=True)
-def driven_end(drive, amplitude, omega, t, h, out):
+def driven_end(drive, amplitude, harmonic, omega, t, h, out):
     """The driven end at time t: ``out = (x_0, y_0, vx_0, vy_0, psi, dpsi/dt)`` (psi
-    the imposed angle; zero for the transverse drive)."""
-    s, c = np.sin(omega * t), np.cos(omega * t)
+    the imposed angle; zero for the transverse drive), the drive ``amplitude (sin(omega
+    t) + harmonic sin(2 omega t))``: a second harmonic makes the stroke's two halves
+    differ in time (``harmonic`` 0: the plain sinusoid)."""
+    s = np.sin(omega * t) + harmonic * np.sin(2.0 * omega * t)
+    c = omega * (np.cos(omega * t) + 2.0 * harmonic * np.cos(2.0 * omega * t))
     out[:] = 0.0
     if drive == ANGLE:
         out[4] = amplitude * s
-        out[5] = amplitude * omega * c
+        out[5] = amplitude * c
     else:
         out[1] = amplitude * s
-        out[3] = amplitude * omega * c
+        out[3] = amplitude * c
 
 
 @njit(cache=True)
@@ -250,6 +253,23 @@ def _residual_norms(rhs, S, h, length_row):
 
 
 @njit(cache=True)
+def driven_end_power(r, mu, end, clamp, k, h, S, elastic, drag_x, drag_y):
+    """The power (W) the driver puts in at s = 0: with the clamp, ``dE/dpsi`` of the
+    clamp term times ``dpsi/dt``; otherwise the force it applies to node 0 (the drag
+    there, ``(drag_x, drag_y)`` N, plus the elastic and tension forces) times node 0's
+    velocity. ``end`` as :func:`driven_end` writes it; ``elastic`` the bending force."""
+    if clamp:
+        ex = r[1, 0] - r[0, 0] - h * np.cos(end[4])
+        ey = r[1, 1] - r[0, 1] - h * np.sin(end[4])
+        return 2.0 * k * h * (ex * np.sin(end[4]) - ey * np.cos(end[4])) * end[5]
+    ex = r[1, 0] - r[0, 0]
+    ey = r[1, 1] - r[0, 1]
+    px = drag_x + elastic[0, 0] - S * mu[0] * ex / h
+    py = drag_y + elastic[0, 1] - S * mu[0] * ey / h
+    return px * end[2] + py * end[3]
+
+
+@njit(cache=True)
 def run_steps(
     r,
     r_prev,
@@ -260,6 +280,7 @@ def run_steps(
     first,
     drive,
     amplitude,
+    harmonic,
     omega,
     bending_stiffness,
     c_par,
@@ -298,7 +319,7 @@ def run_steps(
         alpha = 1.5 if bdf2 else 1.0
         _predict(r, r_prev, bdf2, guess, base)
         drag_tensors(guess, c_par, c_perp, C)
-        driven_end(drive, amplitude, omega, t, h, end)
+        driven_end(drive, amplitude, harmonic, omega, t, h, end)
         guess[0, 0] = end[0]
         guess[0, 1] = end[1]
         S = c_perp * h * 1.5 / dt + 6.0 * k
@@ -335,21 +356,9 @@ def run_steps(
             fx -= gx
             fy -= gy
             dissipation += gx * vx + gy * vy
-        if clamp:
-            # dE/dpsi of the clamp term times dpsi/dt
-            ex = guess[1, 0] - guess[0, 0] - h * np.cos(end[4])
-            ey = guess[1, 1] - guess[0, 1] - h * np.sin(end[4])
-            dE = 2.0 * k * h * (ex * np.sin(end[4]) - ey * np.cos(end[4]))
-            power = dE * end[5]
-        else:
-            # the force the driver applies to node 0 times its velocity
-            ex = guess[1, 0] - guess[0, 0]
-            ey = guess[1, 1] - guess[0, 1]
-            px = w[0] * (C[0, 0, 0] * end[2] + C[0, 0, 1] * end[3])
-            py = w[0] * (C[0, 1, 0] * end[2] + C[0, 1, 1] * end[3])
-            px += elastic[0, 0] - S * mu[0] * ex / h
-            py += elastic[0, 1] - S * mu[0] * ey / h
-            power = px * end[2] + py * end[3]
+        drag_x = w[0] * (C[0, 0, 0] * end[2] + C[0, 0, 1] * end[3])
+        drag_y = w[0] * (C[0, 1, 0] * end[2] + C[0, 1, 1] * end[3])
+        power = driven_end_power(guess, mu, end, clamp, k, h, S, elastic, drag_x, drag_y)
         _record(diag, step, fx, fy, power, dissipation, iterations, force_res, length_res)
         _accept(r, r_prev, guess, frames, stride, step)
     return failures

@@ -59,6 +59,11 @@ UNITS = {
     "magnetization": "A m | A m/T (permanent | induced)",
     "static_field": "T",
     "magnetoelastic_number": "1",
+    "hydro": "1",
+    "radius": "m",
+    "wall_gap": "m",
+    "flow_rate": "m3 s-1",
+    "second_harmonic": "1",
     "frequency": "Hz",
     "segments": "1",
     "counters": "1",
@@ -78,16 +83,51 @@ PARAMS = (
     Param(
         "c_perp",
         Number(low=0, low_open=True, least=1e-9, high=1e9),
-        1.7e-3,
-        "Normal drag per length per speed (Pa s); about 1.7e-3 for a flagellum in water.",
+        None,
+        "Normal drag per length per speed (Pa s); about 1.7e-3 for a flagellum in water.  "
+        "[default: 1.7e-3 with --hydro local]",
         unit="Pa s",
+        show_default=False,
     ),
     Param(
         "c_par",
         Number(low=0, low_open=True, least=1e-9, high=1e9),
-        1.0e-3,
-        "Tangential drag per length per speed (Pa s).",
+        None,
+        "Tangential drag per length per speed (Pa s).  [default: 1.0e-3 with --hydro local]",
         unit="Pa s",
+        show_default=False,
+    ),
+    Param(
+        "hydro",
+        Choice(("local", "stokeslets")),
+        "local",
+        "local: resistive force theory with --c-par, --c-perp; stokeslets: regularized "
+        "Stokeslets (blob sqrt(e) --radius, every hydrodynamic interaction along the "
+        "filament) in a fluid of --viscosity, in free space or with --wall-gap above a "
+        "no-slip wall (dense: a few hundred segments at most).",
+    ),
+    Param(
+        "radius",
+        Number(low=0, low_open=True, high=1e-2),
+        0.1e-6,
+        "--hydro stokeslets: the filament's radius (m); segments no longer than sqrt(e) times it.",
+        unit="m",
+    ),
+    Param(
+        "wall_gap",
+        Number(low=0, low_open=True, high=1.0),
+        None,
+        "--hydro stokeslets: a no-slip wall across the rest axis, this far behind s = 0 "
+        "(m): a cilium standing on it; the volume it pumps along the wall is flow_rate.",
+        unit="m",
+    ),
+    Param(
+        "second_harmonic",
+        Number(low=-1, high=1),
+        0.0,
+        "--drive angle or transverse: the drive is amplitude (sin wt + B sin 2wt), its "
+        "two half-strokes unequal in time (a cilium's effective and recovery strokes; 0: "
+        "mirror images, which pump nothing along a wall).",
     ),
     Param(
         "drive",
@@ -131,8 +171,8 @@ PARAMS = (
         "viscosity",
         VISCOSITY,
         1e-3,
-        "Viscosity mu (Pa s) of the head's Stokes drag only (the filament's drag is "
-        "--c-perp, --c-par).",
+        "Viscosity mu (Pa s) of the fluid: of a head's Stokes drag and, with --hydro "
+        "stokeslets, of the filament's (with --hydro local its drag is --c-perp, --c-par).",
         unit="Pa s",
     ),
     Param(
@@ -191,17 +231,20 @@ PARAMS = (
 
 APPLIES = (
     Applies(
+        "hydro",
+        {"local": ("c_par", "c_perp"), "stokeslets": ("radius", "wall_gap")},
+    ),
+    Applies(
         "drive",
         {
-            "angle": (),
-            "transverse": (),
-            "moment-wave": ("waves", "head_radius", "viscosity", "tethered"),
+            "angle": ("second_harmonic",),
+            "transverse": ("second_harmonic",),
+            "moment-wave": ("waves", "head_radius", "tethered"),
             "magnetic": (
                 "magnet",
                 "magnetization",
                 "static_field",
                 "head_radius",
-                "viscosity",
                 "tethered",
             ),
         },
@@ -232,6 +275,11 @@ def filament(o: Options) -> TaskResult:
             drive, bx / 2
         )
     _check_amplitude(drive, amplitude, L, A, bx)
+    if o.given("viscosity") and o["hydro"] == "local" and not o["head_radius"]:
+        raise ParameterError(
+            "--viscosity sets a head's drag (--head-radius) or, with --hydro stokeslets, "
+            "the filament's: neither is here (the local drag is --c-perp, --c-par)"
+        )
     tethered = o["tethered"] or not wave
     if o["tethered"] and o["head_radius"] > 0:
         raise ParameterError("--head-radius does not apply with --tethered (no head)")
@@ -243,8 +291,7 @@ def filament(o: Options) -> TaskResult:
     f = ElasticFilament(
         L,
         A,
-        o["c_par"],
-        o["c_perp"],
+        **_drag_options(o),
         drive=drive,
         amplitude=amplitude,
         frequency=o["frequency"],
@@ -253,17 +300,25 @@ def filament(o: Options) -> TaskResult:
         head_drag=zeta,
         tethered=tethered,
         **_magnet_options(o, L, A),
+        harmonic=o["second_harmonic"],
     )
     b = f.beat(periods=o["periods"], steps_per_period=o["steps_per_period"])
     summary, warnings = _beat_summary(f, b, amplitude)
     if wave:
         summary.update(_free_drive_summary(f, b, o, amplitude))
     else:
-        lin = theory.filament_linear_thrust(
-            L, f.bending_stiffness, f.c_par, f.c_perp, f.frequency, drive, amplitude
+        # a second harmonic adds its own thrust: at second order the two frequencies'
+        # cross terms average to zero over a period
+        lin = sum(
+            theory.filament_linear_thrust(
+                L, f.bending_stiffness, f.c_par, f.c_perp, n * f.frequency, drive, a
+            )
+            for n, a in ((1, amplitude), (2, f.harmonic * amplitude))
+            if a != 0
         )
         summary["theory_thrust"] = lin
         summary["thrust_over_theory"] = b.thrust / lin if lin != 0 else None
+    summary.update(_hydro_summary(f, b, o))
     if drive == "magnetic" and not tethered and zeta == 0:
         warnings.append(
             "a uniform field on a filament with no head is symmetric end for end: it "
@@ -365,6 +420,33 @@ def _beat_summary(f, b, amplitude):
     if f.tethered:
         summary = {"thrust": b.thrust, "lateral_force": b.lateral_force, **summary}
     return summary, warnings
+
+
+def _drag_options(o) -> dict:
+    """``c_par``, ``c_perp`` (local drag, defaults 1e-3 and 1.7e-3 Pa s) or ``hydro``
+    (:class:`~undulate.elastic.hydrodynamic.StokesletDrag` of --radius in --viscosity,
+    above a wall with --wall-gap)."""
+    if o["hydro"] == "local":
+        c_par = 1.0e-3 if o["c_par"] is None else o["c_par"]
+        return {"c_par": c_par, "c_perp": 1.7e-3 if o["c_perp"] is None else o["c_perp"]}
+    from ..elastic.hydrodynamic import StokesletDrag
+
+    wall = o["wall_gap"] is not None
+    return {"hydro": StokesletDrag(o["viscosity"], o["radius"], wall=wall, gap=o["wall_gap"])}
+
+
+def _hydro_summary(f, b, o) -> dict:
+    """The drag model's numbers: the radius, the wall's gap and the mean volume pumped
+    along the wall over the measured period (m^3/s)."""
+    if f.hydro is None:
+        return {"hydro": "local"}
+    out = {"hydro": "stokeslets", "radius": f.hydro.radius, "viscosity": f.hydro.viscosity}
+    if f.hydro.wall:
+        out["wall_gap"] = f.hydro.base_gap
+        out["flow_rate"] = float(f.pumped.mean())
+    if f.drive in ("angle", "transverse"):
+        out["second_harmonic"] = f.harmonic
+    return out
 
 
 def _magnet_options(o, L, A) -> dict:

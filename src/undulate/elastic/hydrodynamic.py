@@ -1,0 +1,137 @@
+"""Non-local drag on the planar elastic filament: regularized Stokeslets in free space or
+above a no-slip wall, instead of local resistive force theory.
+
+**Drag.** Each node i of the filament (weight ``w_i``, the trapezoid lengths) is a
+regularized Stokeslet of blob ``eps = sqrt(e) a`` (the hydro layer's blob matched to
+slender-body theory, :data:`undulate.hydro.models.MATCHED_BLOB`), so the node velocities
+are ``u = A f`` with A the dense mobility of :mod:`undulate.hydro.kernels` (all
+hydrodynamic interactions along the filament, and with the wall's image system
+(Ainley et al. 2008) where there is one) and ``f`` the fluid's force per unit weight. A
+planar filament moves in its plane, where A's in-plane block ``A_2`` is closed, so the
+fluid's force on node i is ``F_i = w_i (A_2^{-1} u)_i``: the local drag ``-w_i C_i v_i``
+becomes the dense ``-D v`` with ``D = -W A_2^{-1}`` (symmetric positive definite to
+the discretisation's asymmetry), taken at the step's extrapolated positions as the local
+``C`` is (linearly implicit, second order).
+
+**Wall.** The wall is perpendicular to the filament's rest axis, a gap ``gap`` behind its
+s = 0 end (a cilium standing on the wall; default one blob, as the hydro layer's cilia):
+the filament's x is the height above the wall less the gap, its y the direction along
+it. The volume it pumps along the wall is ``Q = sum_j F_j h_j / (pi mu)`` over the
+nodes' forces on the fluid ``F_j`` along the wall at heights ``h_j``
+(:func:`undulate.hydro.pump.wall_flow_rate`).
+
+**Step.** BDF2 with Newton on positions and tensions as the local filament
+(:mod:`undulate.elastic.kernels`): the same compiled assembly of the bending, motor,
+field and tension terms (its local drag set to zero), to which the dense drag's residual
+``D v`` and Jacobian ``(alpha / dt) D`` are added; the system is then dense and solved by
+LU (LAPACK). A step costs a dense mobility, its inverse and an LU of ``3N`` unknowns per
+Newton iteration, so the time loop runs in Python around the compiled pieces.
+
+References
+----------
+Cortez, R., Fauci, L. & Medovikov, A. (2005). The method of regularized Stokeslets in
+three dimensions. Phys. Fluids 17, 031504.
+Ainley, J., Durkin, S., Embid, R., Boindala, P. & Cortez, R. (2008). The method of images
+for regularized Stokeslets. J. Comput. Phys. 227, 4600-4616.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError, ParameterError, require_positive
+
+
+@dataclass(frozen=True)
+class StokesletDrag:
+    """Regularized-Stokeslet drag of a filament of ``radius`` (m) in a fluid of
+    ``viscosity`` (Pa s), above a wall a ``gap`` (m) behind s = 0 when ``wall``."""
+
+    viscosity: float
+    radius: float
+    wall: bool = False
+    gap: float | None = None
+
+    def __post_init__(self):
+        require_positive("viscosity", self.viscosity)
+        require_positive("radius", self.radius)
+        if self.gap is not None:
+            require_positive("gap", self.gap)
+
+    @property
+    def blob(self) -> float:
+        """The blob size ``sqrt(e) a`` (m)."""
+        from ..hydro.models import MATCHED_BLOB
+
+        return MATCHED_BLOB * self.radius
+
+    @property
+    def base_gap(self) -> float:
+        """The gap between the wall and s = 0 (m): ``gap``, or one blob."""
+        return self.blob if self.gap is None else float(self.gap)
+
+    def check_resolution(self, length: float, segments: int) -> None:
+        """Refuse segments longer than the blob (the flow would leak between blobs) and
+        a filament thicker than it is long."""
+        if 2 * self.radius >= length:
+            raise ParameterError(
+                f"a radius of {self.radius:g} m makes the filament thicker than it is long"
+            )
+        if length / segments > self.blob * (1 + 1e-9):
+            need = int(np.ceil(length / self.blob))
+            raise ParameterError(
+                f"segments of {length / segments:.3g} m are coarser than the blob "
+                f"({self.blob:.3g} m, sqrt(e) times the radius): use at least {need} segments"
+            )
+
+    def points3d(self, r: np.ndarray) -> np.ndarray:
+        """The nodes in the hydro layer's 3D frame (m): ``(x, y, 0)`` in free space; above
+        the wall z = 0, ``(y, 0, x + gap)``."""
+        out = np.zeros((len(r), 3))
+        if self.wall:
+            out[:, 0], out[:, 2] = r[:, 1], r[:, 0] + self.base_gap
+        else:
+            out[:, :2] = r
+        return out
+
+    def resistance(self, r: np.ndarray, w: np.ndarray) -> np.ndarray:
+        """``D`` ``(2M, 2M)`` (N s/m) with the fluid's force on the nodes ``-D v`` for
+        node velocities ``v`` ``(M, 2)`` (flattened x, y per node), at positions ``r``."""
+        from ..hydro import kernels
+
+        x = self.points3d(np.asarray(r, dtype=float))
+        if self.wall and x[:, 2].min() <= 0:
+            k = int(np.argmin(x[:, 2]))
+            raise InputError(f"node {k} of the filament has gone through the wall")
+        n = len(x)
+        eps = np.full(n, self.blob)
+        A = np.empty((3 * n, 3 * n))
+        mobility = kernels.blake_mobility if self.wall else kernels.stokeslet_mobility
+        mobility(x, np.ascontiguousarray(w, dtype=float), eps, A)
+        plane = (2, 0) if self.wall else (0, 1)  # 3D components of the filament's x, y
+        keep = (3 * np.arange(n)[:, None] + np.array(plane)).ravel()
+        inplane = A[np.ix_(keep, keep)] / (8 * np.pi * self.viscosity)
+        return -np.repeat(w, 2)[:, None] * np.linalg.inv(inplane)
+
+    def flow_rate(self, r: np.ndarray, forces_on_fluid: np.ndarray) -> float:
+        """The volume (m^3/s) pumped along the wall by node forces on the fluid ``(M,
+        2)`` (N, the filament's x, y) at positions ``r``
+        (:func:`undulate.hydro.pump.wall_flow_rate`); None without a wall."""
+        from ..hydro.pump import wall_flow_rate
+
+        x = self.points3d(np.asarray(r, dtype=float))
+        along = np.zeros((len(x), 3))
+        along[:, 0] = forces_on_fluid[:, 1]
+        return wall_flow_rate(along, x[:, 2], self.viscosity)
+
+
+def band_to_dense(band: np.ndarray, band_width: int) -> np.ndarray:
+    """The square matrix of a band array ``band[row, col - row + band_width]``."""
+    n = band.shape[0]
+    rows, offsets = np.nonzero(band)
+    cols = rows + offsets - band_width
+    out = np.zeros((n, n))
+    out[rows, cols] = band[rows, offsets]
+    return out
