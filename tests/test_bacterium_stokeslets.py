@@ -218,3 +218,32 @@ def test_a_reversed_motor_backs_the_cell_along_the_wall():
     far, _ = swim_near_wall(back, 100 * back.cell.length, 100, None, 3, 6)
     assert free["speed"] < 0 and far["speed"] == pytest.approx(free["speed"], rel=2e-3)
     assert far["body_rate"] == pytest.approx(free["body_rate"], rel=1e-3) and far["body_rate"] < 0
+
+
+def test_the_cell_by_gmres_is_the_dense_cell():
+    """The seven solves of the whole cell by GMRES on the matrix-free product (body and
+    flagellum blobs of their own sizes) give the dense LU's motion to 1e-7, in free space
+    and above the wall; the command says which solver ran."""
+    free = [swim_stokeslets(COARSE, 100, None, 2, solver=s) for s in ("dense", "iterative")]
+    assert free[1]["speed"] == pytest.approx(free[0]["speed"], rel=1e-7)
+    from undulate.flagella.stokeslet_cell import swim_near_wall
+
+    near = [
+        swim_near_wall(COARSE, 1.2e-6, 100, None, periods=8, steps_per_period=4, solver=s)[1]
+        for s in ("dense", "iterative")
+    ]
+    assert np.abs(near[1]["position"] - near[0]["position"]).max() < 1e-7 * np.abs(
+        near[0]["position"]
+    ).max() + 1e-15
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+
+    args = ["bacterium", "--hydro", "stokeslets", "--filament-radius", "3e-8"]
+    args += ["--surface-nodes", "100", "--phases", "2", "--solver", "iterative", "--json"]
+    out = json.loads(CliRunner().invoke(main, args).stdout)
+    assert out["solver"] == "iterative"
+    refused = CliRunner().invoke(main, ["bacterium", "--solver", "iterative"])
+    assert refused.exit_code == 2 and "--solver" in refused.output

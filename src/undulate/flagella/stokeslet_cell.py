@@ -158,22 +158,40 @@ class CellSolve:
 
 
 def solve_cell(
-    nodes: CellNodes, viscosity: float, wall: bool, centre, axis, pivot, lab_nodes=None
+    nodes: CellNodes,
+    viscosity: float,
+    wall: bool,
+    centre,
+    axis,
+    pivot,
+    lab_nodes=None,
+    solver: str = "dense",
 ) -> CellSolve:
     """The 7 x 7 resistance of the cell (nodes ``lab_nodes`` if given, else its own,
-    with the flagellum's tangents turned alike by the caller)."""
+    with the flagellum's tangents turned alike by the caller), its seven mobility
+    solves by dense LU or, with ``solver="iterative"``, by GMRES on the matrix-free
+    product (:func:`undulate.hydro.iterative.solve_mobility`, free space or above the
+    wall)."""
     x = np.ascontiguousarray(nodes.nodes if lab_nodes is None else lab_nodes, float)
     w = np.ascontiguousarray(nodes.weights, float)
     eps = np.ascontiguousarray(nodes.blobs, float)
-    A = np.empty((3 * len(x), 3 * len(x)))
     if wall:
         require_above_wall(x, "node")
-        kernels.blake_mobility(x, w, eps, A)
-    else:
-        kernels.stokeslet_mobility(x, w, eps, A)
-    A /= 8 * np.pi * viscosity
     J = motion_map(x, nodes.body, centre, axis, pivot)
-    G = np.linalg.solve(A, J)
+    if solver == "iterative":
+        from types import SimpleNamespace
+
+        from ..hydro.iterative import StokesletOperator, solve_mobility
+        from ..hydro.models import RegularizedStokeslets
+
+        body = SimpleNamespace(nodes=x, weights=w)
+        model = RegularizedStokeslets(viscosity, wall=wall)
+        op = StokesletOperator(body, model, blobs=eps)
+        G = solve_mobility(body, model, J, operator=op).forces
+    else:
+        A = np.empty((3 * len(x), 3 * len(x)))
+        (kernels.blake_mobility if wall else kernels.stokeslet_mobility)(x, w, eps, A)
+        G = np.linalg.solve(A / (8 * np.pi * viscosity), J)
     R = -(J.T * np.repeat(w, 3)) @ G
     # the flagellum's rotlet: torque -4 pi mu a^2 (omega . t) t per length
     t = nodes.tangents
@@ -215,6 +233,7 @@ def swim_stokeslets(
     surface_nodes: int = SURFACE_NODES,
     flagellum_nodes: int | None = None,
     phases: int = 4,
+    solver: str = "dense",
 ) -> dict:
     """The whole cell in free space at ``phases`` rotation phases of the flagellum: the
     summary of :func:`~undulate.flagella.bacterium.swim_elements` (net progress
@@ -224,7 +243,7 @@ def swim_stokeslets(
     qs, loads, res = [], [], []
     for p in phase:
         nodes = cell_nodes(cell, surface_nodes, flagellum_nodes, p)
-        s = solve_cell(nodes, cell.viscosity, False, np.zeros(3), axis, pivot)
+        s = solve_cell(nodes, cell.viscosity, False, np.zeros(3), axis, pivot, solver=solver)
         q = free_motion(s)
         qs.append(q)
         loads.append(float(s.R[6] @ q))  # N m per Hz
@@ -314,6 +333,7 @@ def swim_near_wall(
     flagellum_nodes: int | None = None,
     periods: float = 20.0,
     steps_per_period: int = 8,
+    solver: str = "dense",
 ) -> tuple[dict, dict]:
     """Time-step the whole cell above the wall z = 0, its axis starting parallel to the
     wall at height ``wall_distance`` (m) along +x, for ``periods`` motor turns of
@@ -350,7 +370,7 @@ def swim_near_wall(
             nodes.tangents @ Rm.T,
             nodes.radius,
         )
-        s = solve_cell(turned, cell.viscosity, True, c, Rm @ axis_b, Rm @ pivot_b + c, lab)
+        s = solve_cell(turned, cell.viscosity, True, c, Rm @ axis_b, Rm @ pivot_b + c, lab, solver)
         q = free_motion(s)
         load = float(s.R[6] @ q)
         rate = _motor_rate(cell.motor, load)

@@ -161,6 +161,8 @@ class StokesletOperator:
     """``f -> A f`` for regularized Stokeslets at the nodes of ``body`` in ``model``
     (free space, or above the wall z = 0 with each blob's image system: the ``direct``
     product only), without the dense matrix; counts its products in ``products``.
+    ``blobs`` (m, one per node) replaces the model's blob sizes where the body mixes
+    parts (``body`` then needs only ``nodes`` and ``weights``).
 
     ``tolerance`` is the relative error asked of an ``fmm`` product (the near cutoff
     follows from it, :func:`near_cutoff`, unless ``cutoff`` in blob sizes is given);
@@ -173,6 +175,7 @@ class StokesletOperator:
         product: str = "direct",
         cutoff: float | None = None,
         tolerance: float = 1e-8,
+        blobs=None,
     ):
         if not isinstance(model, RegularizedStokeslets):
             raise InputError("the iterative path is for regularized Stokeslets")
@@ -184,7 +187,9 @@ class StokesletOperator:
             )
         if product == "fmm" and not fmm_available():
             raise InputError("the fmm product needs fmm3dpy (pip install 'undulate[fast]')")
-        self.eps = np.ascontiguousarray(model.blobs(body), dtype=float)
+        # blobs given by the caller for a body of mixed parts (a cell's surface and its
+        # flagellum); otherwise the model's, checked against the body's spacing
+        self.eps = np.ascontiguousarray(model.blobs(body) if blobs is None else blobs, float)
         self.x = np.ascontiguousarray(body.nodes, dtype=float)
         self.wall = bool(model.wall)
         if self.wall:

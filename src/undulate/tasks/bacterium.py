@@ -42,6 +42,7 @@ UNITS = {
     "max_residual_force": "1",
     "max_residual_torque": "1",
     "surface_nodes": "1",
+    "solver": "1",
     "flagellum_nodes": "1",
     "wall_distance": "m",  # initial height of the cell's axis above the wall z = 0
     "circling_radius": "m",
@@ -139,6 +140,14 @@ PARAMS = (
         "Stokeslets: nodes on the flagellum (default: the fewest the blob sqrt(e) a allows).",
     ),
     Param(
+        "solver",
+        Choice(("dense", "iterative")),
+        "dense",
+        "Stokeslets: each solve of the whole cell by dense LU, or by GMRES on the "
+        "matrix-free product (free space or above the wall; the same result to 1e-8, and "
+        "O(N) memory for finer cells; slower than LU below a few thousand nodes).",
+    ),
+    Param(
         "wall_distance",
         LENGTH,
         None,
@@ -217,6 +226,7 @@ APPLIES = (
             "stokeslets": (
                 "surface_nodes",
                 "flagellum_nodes",
+                "solver",
                 "wall_distance",
                 "flagella",
                 "ring_radius",
@@ -334,6 +344,8 @@ def _stokeslets(o: Options, cell):
                 "--flagella and --ring-radius are free-space runs: not with --wall-distance "
                 "or --out"
             )
+        if o.given("solver"):
+            raise ParameterError("--solver applies to one flagellum (not --flagella)")
         phases = o["phases"] if o.given("phases") else 4
         summary = swim_multi(
             cell,
@@ -348,7 +360,10 @@ def _stokeslets(o: Options, cell):
         if o["out"]:
             raise ParameterError("--out with --hydro stokeslets needs --wall-distance (a run)")
         phases = o["phases"] if o.given("phases") else 4
-        return swim_stokeslets(cell, o["surface_nodes"], o["flagellum_nodes"], phases), {}
+        summary = swim_stokeslets(
+            cell, o["surface_nodes"], o["flagellum_nodes"], phases, solver=o["solver"]
+        )
+        return {**summary, "solver": o["solver"]}, {}
     summary, run = swim_near_wall(
         cell,
         o["wall_distance"],
@@ -356,7 +371,9 @@ def _stokeslets(o: Options, cell):
         o["flagellum_nodes"],
         o["periods"],
         o["steps_per_period"],
+        solver=o["solver"],
     )
+    summary["solver"] = o["solver"]
     return summary, ({"dataset": _wall_dataset(run, cell)} if o["out"] else {})
 
 
