@@ -232,9 +232,10 @@ def test_the_cell_by_gmres_is_the_dense_cell():
         swim_near_wall(COARSE, 1.2e-6, 100, None, periods=8, steps_per_period=4, solver=s)[1]
         for s in ("dense", "iterative")
     ]
-    assert np.abs(near[1]["position"] - near[0]["position"]).max() < 1e-7 * np.abs(
-        near[0]["position"]
-    ).max() + 1e-15
+    assert (
+        np.abs(near[1]["position"] - near[0]["position"]).max()
+        < 1e-7 * np.abs(near[0]["position"]).max() + 1e-15
+    )
     import json
 
     from click.testing import CliRunner
