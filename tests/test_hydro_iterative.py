@@ -161,3 +161,24 @@ def test_above_a_wall_the_operator_is_the_dense_image_mobility_and_gmres_its_sol
     assert max(solved.residuals) < 1e-8
     with pytest.raises(Exception, match="fmm product is for free space"):
         StokesletOperator(body, wall, "fmm")
+
+
+def test_planar_gaits_by_gmres_equal_the_dense_steps():
+    """``simulate`` and ``flow`` with ``--hydro stokeslets --solver iterative``: every
+    step by GMRES on the full 3D system gives the batched dense in-plane solve's motion
+    (the out-of-plane motion vanishes by symmetry) to 1e-9; refused near a wall and for
+    the local model."""
+    runner = CliRunner()
+    base = ["simulate", "swim", "--hydro", "stokeslets", "--points", "81"]
+    base += ["--frames-per-cycle", "8", "--cycles", "1", "--json"]
+    dense = json.loads(runner.invoke(main, base).output)
+    gmres = json.loads(runner.invoke(main, [*base, "--solver", "iterative"]).output)
+    assert gmres["hydro"]["solver"] == "iterative" and dense["hydro"]["solver"] == "dense"
+    assert gmres["speed"] == pytest.approx(dense["speed"], rel=1e-9)
+    flow = ["flow", "swim", "--hydro", "stokeslets", "--points", "81", "--solver", "iterative"]
+    out = runner.invoke(main, [*flow, "--json"])
+    assert out.exit_code == 0, out.output
+    wall = runner.invoke(main, [*base, "--solver", "iterative", "--wall-distance", "1e-4"])
+    assert wall.exit_code == 2 and "--wall-distance" in wall.output
+    local = runner.invoke(main, ["simulate", "swim", "--solver", "iterative"])
+    assert local.exit_code == 2 and "--solver" in local.output

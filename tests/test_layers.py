@@ -14,7 +14,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "undulate"
 
 #: The floors, bottom first. A layer may import the layers of lower floors (and itself).
 FLOORS = (
-    ("_version", "_kernel_signatures", "_threads"),
+    ("_version", "_kernel_signatures", "_threads", "_gait_bounds"),
     ("__init__", "errors", "summary"),
     ("geometry", "theory"),
     ("media",),

@@ -166,6 +166,7 @@ def swim_shapes(
     profile: str = "spheroidal",
     with_forces=False,
     wall_distance: float | None = None,
+    solver: str = "dense",
 ) -> StepSolution:
     """Force- and torque-free rigid displacements ``(dx, dy, dtheta)`` of the body-frame
     origin over each step of the planar shape sequence ``shapes`` ``(frames >= 2,
@@ -173,15 +174,27 @@ def swim_shapes(
     radius ``profile`` along it; with ``wall_distance`` (m) the body is held in the
     plane at that height above the model's wall (module docstring). Residuals are
     measured from the solved in-plane forces; dissipation is ``-sum w f . v`` (J s per
-    step); forces are per node, in plane (N s)."""
+    step); forces are per node, in plane (N s). ``solver`` (``dense``, ``iterative``,
+    ``auto``: :func:`~undulate.hydro.solve.choose_solver`) solves a free swimmer's steps
+    by batched LU of the in-plane system or one by one by GMRES
+    (:func:`~undulate.hydro.solve.swim_step`, the full 3D system, whose out-of-plane
+    motion vanishes by symmetry)."""
+    from .solve import choose_solver
+
     _check_model(model)
     held = wall_distance is not None
+    pts = checked_shapes(shapes)
+    if choose_solver(solver, model, pts.shape[1] - 1) == "iterative":
+        if held:
+            raise ParameterError(
+                "the iterative solver is for a free swimmer, not one held at a wall"
+            )
+        return _swim_shapes_iterative(pts, model, radius, profile, with_forces)
     if held and not getattr(model, "wall", False):
         raise InputError(
             f"a wall distance needs a model with a wall (regularized Stokeslets with "
             f"wall=True), not {model.name}"
         )
-    pts = checked_shapes(shapes)
     steps, n = pts.shape[0] - 1, pts.shape[1] - 1
     twists = np.empty((steps, 3))
     residuals = np.empty((steps, 2))
@@ -213,6 +226,29 @@ def swim_shapes(
     return StepSolution(twists, residuals[:, 0], residuals[:, 1], dissipation, forces)
 
 
+def _swim_shapes_iterative(pts, model, radius, profile, with_forces) -> StepSolution:
+    """:func:`swim_shapes` of a free swimmer by GMRES, step by step (the same nodes and
+    conventions as the dense path)."""
+    steps, n = pts.shape[0] - 1, pts.shape[1] - 1
+    twists, residuals = np.empty((steps, 3)), np.empty((steps, 2))
+    dissipation = np.empty(steps)
+    forces = np.empty((steps, n, 2)) if with_forces else None
+    for k in range(steps):
+        nodes, shift = step_nodes(pts[k], pts[k + 1], radius, profile)
+        centre = np.append(pts[k].mean(axis=0), 0.0)
+        step = swim_step(nodes, shift, model, centre, solver="iterative")
+        ux, uy, w = step.velocity[0], step.velocity[1], step.angular_velocity[2]
+        twists[k] = (ux + w * centre[1], uy - w * centre[0], w)
+        wf = nodes.weights[:, None] * step.forces[:, :2]
+        q = nodes.nodes[:, :2] - centre[:2]
+        residuals[k] = balance_residuals(q, wf)
+        v = shift[:, :2] + np.column_stack([ux - w * q[:, 1], uy + w * q[:, 0]])
+        dissipation[k] = -np.sum(wf * v)
+        if with_forces:
+            forces[k] = wf
+    return StepSolution(twists, residuals[:, 0], residuals[:, 1], dissipation, forces)
+
+
 @dataclass(frozen=True)
 class PlanarHydro:
     """A planar gait's hydrodynamics declared as data: the model, the body's maximum
@@ -223,6 +259,7 @@ class PlanarHydro:
     radius: float
     profile: object = "spheroidal"  # a name in PROFILES, or per-segment radii / radius
     wall_distance: float | None = None
+    solver: str = "dense"  # dense, iterative or auto (free swimmers in Stokeslets)
 
     def __post_init__(self):
         _check_model(self.model)
@@ -234,7 +271,13 @@ class PlanarHydro:
 
     def solve(self, shapes, with_forces: bool = False) -> StepSolution:
         return swim_shapes(
-            shapes, self.model, self.radius, self.profile, with_forces, self.wall_distance
+            shapes,
+            self.model,
+            self.radius,
+            self.profile,
+            with_forces,
+            self.wall_distance,
+            self.solver,
         )
 
     def describe(self) -> dict:
@@ -244,11 +287,18 @@ class PlanarHydro:
             "radius_profile": self.profile if isinstance(self.profile, str) else "given",
             "wall_distance": self.wall_distance,
             "viscosity": getattr(self.model, "viscosity", None),
+            "solver": self.solver,
         }
 
 
 def planar_hydro(
-    name: str, viscosity: float, radius: float, length: float, profile=None, wall_distance=None
+    name: str,
+    viscosity: float,
+    radius: float,
+    length: float,
+    profile=None,
+    wall_distance=None,
+    solver: str = "dense",
 ) -> PlanarHydro:
     """The :class:`PlanarHydro` of model ``name`` (:func:`~undulate.hydro.models.
     model_by_name`) for a body of ``length`` and maximum ``radius`` (m), with a
@@ -258,4 +308,4 @@ def planar_hydro(
 
     model = model_by_name(name, viscosity, length, radius, wall=wall_distance is not None)
     default = "uniform" if name == "stokeslets" else "spheroidal"
-    return PlanarHydro(model, radius, profile or default, wall_distance)
+    return PlanarHydro(model, radius, profile or default, wall_distance, solver)

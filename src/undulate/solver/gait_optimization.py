@@ -22,15 +22,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-#: Default bounds of the wave families: A/lambda, the waves on the body, the sawtooth's
-#: angle (rad) and the Fourier coefficients' bound C (rad, -C <= a_n, b_n <= C).
-AMPLITUDE_BOUNDS = (0.01, 0.5)
-WAVES_BOUNDS = (0.5, 3.0)
-ANGLE_BOUNDS = (0.05, 1.4)
-COEFFICIENT_BOUND = 1.0
-#: Default L-BFGS-B iterations and projected-gradient tolerance (dimensionless objective).
-MAX_ITERATIONS = 100
-TOLERANCE = 1e-10
+from .._gait_bounds import (
+    AMPLITUDE_BOUNDS,
+    ANGLE_BOUNDS,
+    COEFFICIENT_BOUND,
+    MAX_ITERATIONS,
+    TOLERANCE,
+    WAVES_BOUNDS,
+)
 
 
 def wave_family_bounds(

@@ -295,6 +295,14 @@ def hydro_params(default_hydro: str, default_slenderness: float, hydro_help: str
             "Stokeslets only: the body swims in a plane this far (m) above a no-slip wall.",
             unit="m",
         ),
+        Param(
+            "solver",
+            Choice(("dense", "iterative", "auto")),
+            "dense",
+            "Stokeslets in free space: each step's solve by dense LU, or by GMRES on the "
+            "matrix-free product (seven columns sharing one preconditioner; O(N) memory), "
+            "or auto (GMRES above 6000 nodes).",
+        ),
     )
 
 
@@ -331,7 +339,7 @@ def hydro_applies(local_radius: bool) -> Applies:
         {
             "rft": ("slenderness",) if local_radius else (),
             "sbt": ("slenderness", "radius_profile"),
-            "stokeslets": ("slenderness", "radius_profile", "wall_distance"),
+            "stokeslets": ("slenderness", "radius_profile", "wall_distance", "solver"),
         },
     )
 
@@ -354,6 +362,11 @@ def planar_hydro_from_options(o: Options, viscosity: float):
 
     check_wall_distance(o)
     length = o["length"]
+    if o["solver"] != "dense" and o["wall_distance"] is not None:
+        raise ParameterError(
+            "--solver iterative is for a free swimmer: with --wall-distance the body is "
+            "held in its plane, solved densely"
+        )
     return planar_hydro(
         o["hydro"],
         viscosity,
@@ -361,6 +374,7 @@ def planar_hydro_from_options(o: Options, viscosity: float):
         length,
         o["radius_profile"],
         o["wall_distance"],
+        o["solver"],
     )
 
 

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import math
 
+from .. import _gait_bounds as bounds_default
 from ..errors import ParameterError
-from ..solver import gait_optimization as opt
-from ..solver.gait_optimization import Problem, gradient_check, kkt_residual
 from ._params import (
     COUNT,
     FREQUENCY,
@@ -151,26 +150,26 @@ PARAMS = (
     Param(
         "amplitude_range",
         Numbers(2, "LOW,HIGH", positive=True),
-        opt.AMPLITUDE_BOUNDS,
+        bounds_default.AMPLITUDE_BOUNDS,
         "Bounds on A/lambda.",
     ),
     Param(
         "waves_range",
         Numbers(2, "LOW,HIGH", positive=True),
-        opt.WAVES_BOUNDS,
+        bounds_default.WAVES_BOUNDS,
         "Bounds on the waves (wavelengths along x per body length).",
     ),
     Param(
         "angle_range",
         Numbers(2, "LOW,HIGH", positive=True),
-        opt.ANGLE_BOUNDS,
+        bounds_default.ANGLE_BOUNDS,
         "Bounds on the sawtooth's angle theta (rad).",
         unit="rad",
     ),
     Param(
         "coefficient_bound",
         POSITIVE,
-        opt.COEFFICIENT_BOUND,
+        bounds_default.COEFFICIENT_BOUND,
         "Bound C on the Fourier coefficients: -C <= a_n, b_n <= C (rad).",
         unit="rad",
     ),
@@ -266,7 +265,7 @@ PARAMS = (
     ),
     Param("points", Number(low=8, high=2000, integer=True), 33, "Points per body."),
     Param("frames_per_cycle", Number(low=8, high=10**5, integer=True), 60, "Frames per cycle."),
-    Param("max_iterations", COUNT, opt.MAX_ITERATIONS, "Most L-BFGS-B iterations."),
+    Param("max_iterations", COUNT, bounds_default.MAX_ITERATIONS, "Most L-BFGS-B iterations."),
     Param(
         "plot",
         Path(output=True, dir_okay=False),
@@ -285,7 +284,7 @@ PARAMS = (
     Param(
         "tolerance",
         Number(low=1e-14, high=1e-2),
-        opt.TOLERANCE,
+        bounds_default.TOLERANCE,
         "Projected-gradient tolerance of L-BFGS-B (pgtol; on the dimensionless objective).",
         unit="1",
     ),
@@ -342,6 +341,8 @@ def _names_and_bounds(o: Options):
     """The family's parameter names, their (lo, hi) bounds, the labels of --start's
     messages and the default start."""
     import numpy as np
+
+    from ..solver import gait_optimization as opt
 
     family = o["family"]
     if family in ("sinusoid", "sawtooth", "fourier"):
@@ -691,21 +692,24 @@ def optimize(o: Options) -> TaskResult:
     the cycle: linear inequalities in the coefficients, not a box, so the optimiser is
     SciPy's SLSQP (sequential quadratic programming with the same exact gradient; its
     constraints are linearised exactly since they are linear). ``gradient_norm`` is then
-    the KKT residual (:func:`kkt_residual`): the gradient less its best non-negative
-    combination of the active constraints' normals. Distance grows with the stroke's
-    size, so the distance optimum lies on the bound (as Tam & Hosoi's and Avron & Raz's
-    do); the efficiency optimum may not. The distance per cycle counts the windings of
+    the KKT residual (:func:`~undulate.solver.gait_optimization.kkt_residual`): the
+    gradient less its best non-negative combination of the active constraints' normals.
+    Distance grows with the stroke's size, so the distance optimum lies on the bound (as
+    Tam & Hosoi's and Avron & Raz's do); the efficiency optimum may not. The distance per cycle counts the windings of
     the loop (:func:`~undulate.solver.stroke_sensitivities.stroke_windings`: a pure n-th
     harmonic swims n loops a cycle), so for speed and distance the best optimum among
     the starts that wind once is kept (all are listed with their ``windings``); the
     efficiency is indifferent to windings and keeps the best of all.
 
     ``speed-at-power`` maximises the speed at the mean power ``--power P*`` (W) over the
-    towing speed at that power (:func:`speed_at_power`: ``sqrt(eta)`` for linear drag,
-    so its optimal shape is the efficiency's); the optimum is then reported at the
-    frequency ``f* = f sqrt(P*/P)`` that spends P* (``frequency``; the given one is
+    towing speed at that power (:func:`~undulate.solver.gait_optimization.speed_at_power`:
+    ``sqrt(eta)`` for linear drag, so its optimal shape is the efficiency's); the optimum
+    is then reported at the frequency ``f* = f sqrt(P*/P)`` that spends P* (``frequency``; the given one is
     ``frequency_given``), with ``speed_at_power`` (m/s) and ``power`` equal to P*."""
     import numpy as np
+
+    from ..solver import gait_optimization as opt
+    from ..solver.gait_optimization import Problem, gradient_check, kkt_residual
 
     bounds, start = _bounds(o)
     if o["infinite"] and o["out"]:
