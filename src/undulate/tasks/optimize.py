@@ -695,8 +695,8 @@ def optimize(o: Options) -> TaskResult:
     the KKT residual (:func:`~undulate.solver.gait_optimization.kkt_residual`): the
     gradient less its best non-negative combination of the active constraints' normals.
     Distance grows with the stroke's size, so the distance optimum lies on the bound (as
-    Tam & Hosoi's and Avron & Raz's do); the efficiency optimum may not. The distance per cycle counts the windings of
-    the loop (:func:`~undulate.solver.stroke_sensitivities.stroke_windings`: a pure n-th
+    Tam & Hosoi's and Avron & Raz's do); the efficiency optimum may not. The distance
+    per cycle counts the windings of the loop (:func:`~undulate.solver.stroke_sensitivities.stroke_windings`: a pure n-th
     harmonic swims n loops a cycle), so for speed and distance the best optimum among
     the starts that wind once is kept (all are listed with their ``windings``); the
     efficiency is indifferent to windings and keeps the best of all.
@@ -704,8 +704,8 @@ def optimize(o: Options) -> TaskResult:
     ``speed-at-power`` maximises the speed at the mean power ``--power P*`` (W) over the
     towing speed at that power (:func:`~undulate.solver.gait_optimization.speed_at_power`:
     ``sqrt(eta)`` for linear drag, so its optimal shape is the efficiency's); the optimum
-    is then reported at the frequency ``f* = f sqrt(P*/P)`` that spends P* (``frequency``; the given one is
-    ``frequency_given``), with ``speed_at_power`` (m/s) and ``power`` equal to P*."""
+    is then reported at the frequency ``f* = f sqrt(P*/P)`` that spends P*
+    (``frequency``; the given one is ``frequency_given``), with ``speed_at_power`` (m/s) and ``power`` equal to P*."""
     import numpy as np
 
     from ..solver import gait_optimization as opt
