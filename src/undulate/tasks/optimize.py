@@ -675,37 +675,38 @@ def optimize(o: Options) -> TaskResult:
     """Maximise the objective over the family's parameters within the bounds.
 
     The optimiser is SciPy's L-BFGS-B: the problem is smooth, box-bounded and has a few
-    parameters (2 for the sinusoid, 1 for the sawtooth, 2N for the Fourier wave) whose
-    exact gradient costs about one more solve
-    (:func:`~undulate.solver.derivatives.gait_outcomes`, forward mode), so a quasi-Newton
-    method with bounds built in (no penalty, no projection by hand) converges in tens of
-    evaluations; a derivative-free method (Nelder-Mead, COBYLA) would waste the exact
-    gradient, and trust-region-constrained methods buy nothing for box constraints. It
-    minimises minus the objective; ``gradient_norm`` is the projected gradient's norm at
-    the optimum (components pushing out of an active bound left out). With ``--starts
-    N`` it runs from N points (the start, then uniform draws in the bounds seeded by
-    ``--seed``) and keeps the best; the Fourier landscape has symmetric copies of every
-    optimum (a phase shift, psi -> -psi) and the sinusoid's is smooth with one optimum.
+    parameters (2 for the sinusoid, 1 for the sawtooth, 2N for the Fourier wave) whose exact
+    gradient costs about one more solve (:func:`~undulate.solver.derivatives.gait_outcomes`,
+    forward mode), so a quasi-Newton method with bounds built in (no penalty, no projection
+    by hand) converges in tens of evaluations; a derivative-free method (Nelder-Mead,
+    COBYLA) would waste the exact gradient, and trust-region-constrained methods buy nothing
+    for box constraints. It minimises minus the objective; ``gradient_norm`` is the
+    projected gradient's norm at the optimum (components pushing out of an active bound left
+    out). With ``--starts N`` it runs from N points (the start, then uniform draws in the
+    bounds seeded by ``--seed``) and keeps the best; the Fourier landscape has symmetric
+    copies of every optimum (a phase shift, psi -> -psi) and the sinusoid's is smooth with
+    one optimum.
 
-    The three-link stroke (4N + 1 Fourier coefficients of the two joint angles) is
-    bounded by ``|alpha_j(tau)| <= --joint-bound`` at :data:`CONSTRAINT_POINTS` times of
-    the cycle: linear inequalities in the coefficients, not a box, so the optimiser is
-    SciPy's SLSQP (sequential quadratic programming with the same exact gradient; its
-    constraints are linearised exactly since they are linear). ``gradient_norm`` is then
-    the KKT residual (:func:`~undulate.solver.gait_optimization.kkt_residual`): the
-    gradient less its best non-negative combination of the active constraints' normals.
-    Distance grows with the stroke's size, so the distance optimum lies on the bound (as
-    Tam & Hosoi's and Avron & Raz's do); the efficiency optimum may not. The distance
-    per cycle counts the windings of the loop (:func:`~undulate.solver.stroke_sensitivities.stroke_windings`: a pure n-th
-    harmonic swims n loops a cycle), so for speed and distance the best optimum among
-    the starts that wind once is kept (all are listed with their ``windings``); the
-    efficiency is indifferent to windings and keeps the best of all.
+    The three-link stroke (4N + 1 Fourier coefficients of the two joint angles) is bounded
+    by ``|alpha_j(tau)| <= --joint-bound`` at :data:`CONSTRAINT_POINTS` times of the cycle:
+    linear inequalities in the coefficients, not a box, so the optimiser is SciPy's SLSQP
+    (sequential quadratic programming with the same exact gradient; its constraints are
+    linearised exactly since they are linear). ``gradient_norm`` is then the KKT residual
+    (:func:`~undulate.solver.gait_optimization.kkt_residual`): the gradient less its best
+    non-negative combination of the active constraints' normals. Distance grows with the
+    stroke's size, so the distance optimum lies on the bound (as Tam & Hosoi's and Avron &
+    Raz's do); the efficiency optimum may not. The distance per cycle counts the windings of
+    the loop (:func:`~undulate.solver.stroke_sensitivities.stroke_windings`: a pure n-th
+    harmonic swims n loops a cycle), so for speed and distance the best optimum among the
+    starts that wind once is kept (all are listed with their ``windings``); the efficiency
+    is indifferent to windings and keeps the best of all.
 
     ``speed-at-power`` maximises the speed at the mean power ``--power P*`` (W) over the
     towing speed at that power (:func:`~undulate.solver.gait_optimization.speed_at_power`:
-    ``sqrt(eta)`` for linear drag, so its optimal shape is the efficiency's); the optimum
-    is then reported at the frequency ``f* = f sqrt(P*/P)`` that spends P*
-    (``frequency``; the given one is ``frequency_given``), with ``speed_at_power`` (m/s) and ``power`` equal to P*."""
+    ``sqrt(eta)`` for linear drag, so its optimal shape is the efficiency's); the optimum is
+    then reported at the frequency ``f* = f sqrt(P*/P)`` that spends P* (``frequency``; the
+    given one is ``frequency_given``), with ``speed_at_power`` (m/s) and ``power`` equal to
+    P*."""
     import numpy as np
 
     from ..solver import gait_optimization as opt
