@@ -182,3 +182,29 @@ def test_planar_gaits_by_gmres_equal_the_dense_steps():
     assert wall.exit_code == 2 and "--wall-distance" in wall.output
     local = runner.invoke(main, ["simulate", "swim", "--solver", "iterative"])
     assert local.exit_code == 2 and "--solver" in local.output
+
+
+def test_block_gmres_shares_one_krylov_space_over_the_columns():
+    """The six rigid motions of a sphere of 700 blobs: block GMRES (block products, one
+    Krylov space) and one GMRES per column both give the dense forces to 1e-8, and the
+    block solve needs fewer operator products."""
+    body = Surface.sphere(1.0, 700)
+    J = rigid_motion_map(body.nodes, np.zeros(3))
+    dense = np.linalg.solve(MODEL.mobility(body), J)
+    op = StokesletOperator(body, MODEL)
+    M = op.preconditioner()
+    products = {}
+    for block in (True, False):
+        op.products = 0
+        solved = solve_mobility(
+            body, MODEL, J, tolerance=1e-12, operator=op, preconditioner=M, block=block
+        )
+        products[block] = op.products
+        error = np.linalg.norm(solved.forces - dense, axis=0) / np.linalg.norm(dense, axis=0)
+        assert error.max() < 1e-8 and max(solved.residuals) < 1e-11
+    assert products[True] < products[False]
+    X = np.random.default_rng(2).normal(size=(3 * 700, 3))
+    assert (
+        np.abs(op.matmat(X) - MODEL.mobility(body) @ X).max()
+        < 1e-12 * np.abs(MODEL.mobility(body) @ X).max()
+    )

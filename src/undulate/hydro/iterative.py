@@ -44,6 +44,15 @@ exponents 1.76 (direct) and 1.09 (fmm, close to N log N). The FMM (its near list
 ~350 pairs per node at 1e-6) only draws level with the compiled direct sum at a few
 ten thousand nodes here, so ``direct`` is the default product.
 
+Several right-hand sides
+------------------------
+The six columns of a resistance (seven for a free swimmer) share one Krylov space:
+:func:`block_gmres` builds it from block products, in free space one compiled pass over
+the pairs for all the columns (:func:`direct_velocity_columns`). Measured side by side on
+a sphere, six columns to 1e-8 (``solve_mobility(..., block=False)`` against the default):
+2000 nodes 4.85 s / 153 products per column against 2.28 s / 102; 4000 nodes 26.6 s / 201
+against 10.6 s / 150 (2.1x and 2.5x).
+
 Preconditioner
 --------------
 Restricted additive Schwarz: the nodes grouped into spatially compact blocks (the
@@ -119,6 +128,32 @@ def direct_velocity(x, g, eps, out):
         out[i, 0] = ux
         out[i, 1] = uy
         out[i, 2] = uz
+
+
+@njit(cache=True, parallel=True)
+def direct_velocity_columns(x, g, eps, out):
+    """:func:`direct_velocity` for ``k`` force sets at once, ``g`` and ``out`` ``(N, 3,
+    k)``: each pair's kernel is evaluated once for all the columns (the block product of
+    :func:`block_gmres`)."""
+    n, k = x.shape[0], g.shape[2]
+    e2 = eps * eps
+    for i in prange(n):
+        acc = np.zeros((3, k))
+        xi, yi, zi = x[i, 0], x[i, 1], x[i, 2]
+        for j in range(n):
+            rx = xi - x[j, 0]
+            ry = yi - x[j, 1]
+            rz = zi - x[j, 2]
+            r2 = rx * rx + ry * ry + rz * rz
+            inv = 1.0 / np.sqrt(r2 + e2[j])
+            inv3 = inv * inv * inv
+            a = (r2 + 2.0 * e2[j]) * inv3
+            for c in range(k):
+                dot = (rx * g[j, 0, c] + ry * g[j, 1, c] + rz * g[j, 2, c]) * inv3
+                acc[0, c] += a * g[j, 0, c] + dot * rx
+                acc[1, c] += a * g[j, 1, c] + dot * ry
+                acc[2, c] += a * g[j, 2, c] + dot * rz
+        out[i] = acc
 
 
 @njit(cache=True, parallel=True)
@@ -236,6 +271,19 @@ class StokesletOperator:
             out = self._fmm(g)
         return out.ravel() / (8 * np.pi * self.mu)
 
+    def matmat(self, forces):
+        """``A F`` for the columns of ``F`` ``(3N, k)``: in free space with the direct
+        product one compiled pass for all columns (each pair's kernel once); otherwise
+        column by column. Counts ``k`` products."""
+        F = np.asarray(forces, float).reshape(len(self.w), 3, -1)
+        if self.wall or self.product != "direct":
+            return np.column_stack([self.matvec(F[:, :, c].ravel()) for c in range(F.shape[2])])
+        self.products += F.shape[2]
+        g = np.ascontiguousarray(-(self.w[:, None, None] * F))
+        out = np.empty_like(g)
+        direct_velocity_columns(self.x, g, self.eps, out)
+        return out.reshape(-1, F.shape[2]) / (8 * np.pi * self.mu)
+
     def _fmm(self, g):
         """``8 pi mu u`` by Laplace FMMs plus the near list (module docstring)."""
         import fmm3dpy
@@ -299,6 +347,67 @@ class StokesletOperator:
         return LinearOperator(self.shape, apply)
 
 
+def block_gmres(op, rhs, preconditioner=None, x0=None, tolerance=1e-8, restart=60, cycles=20):
+    """Solve ``A X = B`` for all the columns of ``B`` ``(n, k)`` at once by block GMRES
+    (right-preconditioned by ``preconditioner``, any object with ``@``/``matvec``): one
+    Krylov space of blocks of k vectors, built by block products (``op.matmat``), block
+    Gram-Schmidt (twice) and a QR per block, the least-squares problem of the block
+    Hessenberg matrix solved at every step, restarted every ``restart`` blocks. Columns
+    whose residual is already below the tolerance are left out (deflation at restart).
+
+    Returns ``(X, iterations)``: the solution and the block iterations (each k products).
+
+    References
+    ----------
+    Saad, Y. (2003). Iterative Methods for Sparse Linear Systems, 2nd ed., SIAM, sec.
+    6.12 (block GMRES).
+    """
+    B = np.asarray(rhs, float)
+    X = np.zeros_like(B) if x0 is None else np.array(x0, float)
+    norms = np.linalg.norm(B, axis=0)
+    norms[norms == 0] = 1.0
+
+    def precondition(V):
+        if preconditioner is None:
+            return V
+        return np.column_stack([preconditioner.matvec(V[:, c]) for c in range(V.shape[1])])
+
+    iterations = 0
+    for _ in range(cycles):
+        R = B - op.matmat(X)
+        active = np.flatnonzero(np.linalg.norm(R, axis=0) / norms > tolerance)
+        if not active.size:
+            return X, iterations
+        V0, S = np.linalg.qr(R[:, active])
+        k = len(active)
+        basis = [V0]
+        H = np.zeros(((restart + 1) * k, restart * k))
+        E = np.zeros(((restart + 1) * k, k))
+        E[:k] = S
+        for j in range(restart):
+            W = op.matmat(precondition(basis[j]))
+            iterations += 1
+            for _pass in range(2):  # block Gram-Schmidt, repeated for orthogonality
+                for i, Vi in enumerate(basis):
+                    h = Vi.T @ W
+                    H[i * k : (i + 1) * k, j * k : (j + 1) * k] += h
+                    W = W - Vi @ h
+            Q, T = np.linalg.qr(W)
+            H[(j + 1) * k : (j + 2) * k, j * k : (j + 1) * k] = T
+            basis.append(Q)
+            rows, cols = (j + 2) * k, (j + 1) * k
+            Y = np.linalg.lstsq(H[:rows, :cols], E[:rows], rcond=None)[0]
+            left = np.linalg.norm(E[:rows] - H[:rows, :cols] @ Y, axis=0) / norms[active]
+            if left.max() <= tolerance:
+                break
+        update = np.hstack(basis[: j + 1]) @ Y
+        X[:, active] += precondition(update)
+    R = B - op.matmat(X)
+    if (np.linalg.norm(R, axis=0) / norms).max() > tolerance:
+        raise ParameterError(f"block GMRES did not reach {tolerance:g} in {iterations} blocks")
+    return X, iterations
+
+
 @dataclass(frozen=True)
 class MobilitySolution:
     """Node forces from GMRES and its counters.
@@ -335,6 +444,7 @@ def solve_mobility(
     operator: StokesletOperator | None = None,
     preconditioner=None,
     product_tolerance: float = 1e-6,
+    block: bool = True,
 ) -> MobilitySolution:
     """Node forces ``f`` with ``A f = rhs`` (``rhs`` ``(3N,)`` or ``(3N, k)`` velocities)
     by preconditioned GMRES, with its counters (:class:`MobilitySolution`).
@@ -344,8 +454,10 @@ def solve_mobility(
     calls on the same geometry, and ``x0`` (shaped as ``rhs``, e.g. the previous step's
     forces) as the starting guess. An ``fmm`` product is asked for ``product_tolerance``
     relative accuracy (its product error then sits below the discretisation's, and
-    GMRES converges on that fixed operator). Raises if GMRES does not reach
-    ``tolerance`` (relative residual).
+    GMRES converges on that fixed operator). Several columns are solved together by
+    :func:`block_gmres` (one Krylov space, block products) unless ``block`` is False
+    (then one SciPy GMRES per column); ``iterations`` then holds the block iterations for
+    every column. Raises if GMRES does not reach ``tolerance`` (relative residual).
 
     A filament whose blobs overlap many nodes is ill-conditioned beyond this
     preconditioner: a = L / 500 at 2000 segments (blob / segment 6.6) converges in 7
@@ -358,6 +470,14 @@ def solve_mobility(
     b = np.asarray(rhs, float)
     columns = b.reshape(len(b), -1)
     starts = None if x0 is None else np.asarray(x0, float).reshape(columns.shape)
+    if block and columns.shape[1] > 1:
+        X, blocks = block_gmres(op, columns, M, starts, tolerance, min(restart, 60))
+        norms = np.linalg.norm(columns, axis=0)
+        left = np.linalg.norm(columns - op.matmat(X), axis=0) / np.where(norms > 0, norms, 1)
+        k = columns.shape[1]
+        return MobilitySolution(
+            X.reshape(b.shape), (blocks,) * k, tuple(map(float, left)), op.products
+        )
     out, iterations, residuals = np.empty_like(columns), [], []
     for k in range(columns.shape[1]):
         count = [0]
