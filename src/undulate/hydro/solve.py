@@ -47,14 +47,14 @@ def rigid_motion_map(nodes: np.ndarray, centre) -> np.ndarray:
 #: ``iterative`` (preconditioned GMRES, matrix-free: :mod:`undulate.hydro.iterative`),
 #: ``auto`` (iterative above :data:`ITERATIVE_NODES` nodes where it applies).
 SOLVERS = ("auto", "dense", "iterative")
-#: Nodes above which ``auto`` takes the iterative solver (regularized Stokeslets in free
-#: space): the measured crossover of the six-column resistance of a sphere of blobs,
-#: dense LU against GMRES (direct product, overlapping-block preconditioner) on this
-#: shared 2-core machine: ``nice -n 10 python benchmarks/bench_hydro.py --sections
-#: resistance --sphere-nodes 1500 2000 3000 4000 6000`` gave dense / GMRES 2.7 / 7.4 s
-#: at 1500, 5.1 / 11.1 at 2000, 17.2 / 21.8 at 3000, 33.1 / 61.9 at 4000, 105.8 /
-#: 103.7 at 6000 (power-law fits cross at 6570; an earlier, noisier run at 4600).
-ITERATIVE_NODES = 6000
+#: Nodes above which ``auto`` takes the iterative solver (regularized Stokeslets): the
+#: measured crossover of the six-column resistance of a sphere of blobs, dense LU against
+#: block GMRES (direct product, overlapping-block preconditioner) on this 2-core machine:
+#: ``python benchmarks/bench_hydro.py --sections resistance --sphere-nodes 1500 2000 3000
+#: 4000`` gave dense / GMRES 1.33 / 1.98 s at 1500, 2.36 / 2.72 at 2000, 7.66 / 5.29 at
+#: 3000, 16.5 / 8.45 at 4000 (power-law fits cross at 2191). With one GMRES per column
+#: (before block GMRES) the crossover was about 6000 nodes.
+ITERATIVE_NODES = 2500
 #: Old name of the dense limit (the matrix-free path is also taken where the dense
 #: matrix would not fit).
 DENSE_NODES = MAX_DENSE_NODES

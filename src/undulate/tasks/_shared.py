@@ -301,7 +301,7 @@ def hydro_params(default_hydro: str, default_slenderness: float, hydro_help: str
             "dense",
             "Stokeslets in free space: each step's solve by dense LU, or by GMRES on the "
             "matrix-free product (seven columns sharing one preconditioner; O(N) memory), "
-            "or auto (GMRES above 6000 nodes).",
+            "or auto (GMRES above 2500 nodes).",
         ),
     )
 
@@ -514,7 +514,7 @@ SOLVER_PARAMS = (
         Choice(("auto", "dense", "iterative")),
         "auto",
         "Regularized-Stokeslet solve: dense LU, matrix-free GMRES (free space only), or "
-        "auto (GMRES above the measured crossover, 6000 nodes).",
+        "auto (GMRES above the measured crossover, 2500 nodes).",
     ),
     Param(
         "product",

@@ -77,7 +77,7 @@ PARAMS = (
         "auto",
         "dense: LU of the mobility at every step; iterative: GMRES on the matrix-free "
         "image-system product (block preconditioner, each step started from the last "
-        "one's forces); auto: iterative above 6000 nodes.",
+        "one's forces); auto: iterative above 2500 nodes.",
     ),
 )
 

@@ -69,7 +69,7 @@ PARAMS = (
         200,
         "Force nodes (segments of a filament; points of a spheroid's surface in "
         "stokeslets; --solver auto solves regularized Stokeslets matrix-free by GMRES "
-        "above 6000).",
+        "above 2500).",
     ),
     *SOLVER_PARAMS,
 )
