@@ -843,3 +843,21 @@ def test_filament_command_stokeslets_above_a_wall():
     ):
         result = CliRunner().invoke(main, ["filament", *bad])
         assert result.exit_code == 2 and message in result.output, result.output
+
+
+def test_filament_command_animates_the_measured_period(tmp_path):
+    import json
+
+    from click.testing import CliRunner
+    from PIL import Image
+
+    from undulate.cli import main
+
+    gif = tmp_path / "beat.gif"
+    args = ["filament", "--segments", "16", "--periods", "2", "--steps-per-period", "20"]
+    out = CliRunner().invoke(main, [*args, "--animate", str(gif), "--json"])
+    assert out.exit_code == 0, out.output
+    assert json.loads(out.stdout)["animation"] == str(gif)
+    assert Image.open(gif).n_frames == 20
+    bad = CliRunner().invoke(main, [*args, "--animate", str(tmp_path / "beat.txt")])
+    assert bad.exit_code == 2 and "--animate" in bad.output and ".gif" in bad.output

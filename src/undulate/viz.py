@@ -216,32 +216,36 @@ def save(fig, path, **savefig_options) -> str:
     return str(path)
 
 
-def animate_worm(ds, path, fps: float = 25.0, every: int = 1) -> str:
-    """Animation of a worm simulation (rod centres and rods) as GIF (Pillow) or MP4
-    (needs ffmpeg on the PATH)."""
+def animate_planar(ds, path, fps: float = 25.0, every: int = 1) -> str:
+    """Animation of a planar body's run (a worm's rod centres, a filament's nodes: ``x``,
+    ``y`` (time, point) in m) as GIF (Pillow) or MP4 (needs ffmpeg on the PATH), in mm or
+    um as the body's size asks, titled by the run's medium or drive."""
     from matplotlib import animation
 
     from .io.output import ANIMATION_FORMATS, output_format
 
     path = Path(path)
     output_format(path, ANIMATION_FORMATS, "animation")
-    x, y = (ds[v].values[::every] * 1e3 for v in ("x", "y"))
+    extent = max(np.ptp(ds["x"].values), np.ptp(ds["y"].values))
+    scale, unit = (1e3, "mm") if extent > 1e-4 else (1e6, "um")
+    x, y = (ds[v].values[::every] * scale for v in ("x", "y"))
     fig, ax = subplots(figsize=(6, 4))
-    pad = max(0.2, 0.05 * max(np.ptp(x), np.ptp(y)))
+    pad = 0.05 * max(np.ptp(x), np.ptp(y)) + (0.2 if unit == "mm" else 0.0)
     ax.set_xlim(x.min() - pad, x.max() + pad)
     ax.set_ylim(y.min() - pad, y.max() + pad)
     ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
+    ax.set_xlabel(f"x ({unit})")
+    ax.set_ylabel(f"y ({unit})")
     (line,) = ax.plot([], [], "k-", lw=2)
     (head,) = ax.plot([], [], "ro", ms=4)
     title = ax.set_title("")
     times = ds["time"].values[::every]
+    label = ds.attrs.get("medium") or f"drive {ds.attrs.get('drive', '')}"
 
     def draw(k):
         line.set_data(x[k], y[k])
         head.set_data([x[k, 0]], [y[k, 0]])
-        title.set_text(f"{ds.attrs['medium']}, t = {times[k]:.2f} s")
+        title.set_text(f"{label}, t = {times[k]:.4g} s")
         return line, head, title
 
     anim = animation.FuncAnimation(fig, draw, frames=len(times), blit=False)

@@ -419,9 +419,9 @@ def write_outputs(summary: dict, ds, out, animate) -> None:
 
         summary["out"] = save_dataset(ds, out)
     if animate:
-        from ..viz import animate_worm
+        from ..viz import animate_planar
 
-        summary["animation"] = animate_worm(ds, animate)
+        summary["animation"] = animate_planar(ds, animate)
 
 
 # --- recorded skeletons (simulate, gait, estimate-k) ---------------------------------

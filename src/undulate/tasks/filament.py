@@ -69,6 +69,7 @@ UNITS = {
     "counters": "1",
     "tethered": "1",
     "out": "1",
+    "animation": "1",
 }
 
 PARAMS = (
@@ -227,6 +228,12 @@ PARAMS = (
         "Periods run from the straight filament; the last one is measured.",
     ),
     Param("out", Path(output=True), None, "Write the measured period's shapes (.nc or .zarr)."),
+    Param(
+        "animate",
+        Path(output=True, dir_okay=False),
+        None,
+        "Animate the measured period (.gif, or .mp4 with ffmpeg).",
+    ),
 )
 
 APPLIES = (
@@ -264,7 +271,11 @@ def filament(o: Options) -> TaskResult:
 
     from .. import theory
     from ..elastic import ElasticFilament
+    from ..io import DATASET_FORMATS
+    from ..io.output import ANIMATION_FORMATS
+    from ._shared import check_outputs
 
+    check_outputs(o, out=DATASET_FORMATS, animate=ANIMATION_FORMATS)
     L, drive = o["length"], o["drive"]
     A = o["bending_stiffness"]
     wave = drive in ("moment-wave", "magnetic")
@@ -342,12 +353,13 @@ def filament(o: Options) -> TaskResult:
         "magnetization": "A m/T" if o["magnet"] == "induced" else "A m",
     }
     result = finish("filament", summary, units, beat=b, filament=f)
-    if o["out"]:
-        from ..io import save_dataset
+    if o["out"] or o["animate"]:
+        from ._shared import write_outputs
 
         ds = filament_dataset(f, b)
-        result.summary["out"] = save_dataset(ds, o["out"])
-        result = finish("filament", result.summary, units, beat=b, filament=f, dataset=ds)
+        summary = dict(result.summary)
+        write_outputs(summary, ds, o["out"], o["animate"])
+        result = finish("filament", summary, units, beat=b, filament=f, dataset=ds)
     return result
 
 
