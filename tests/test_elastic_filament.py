@@ -836,7 +836,7 @@ def test_filament_command_stokeslets_above_a_wall():
     assert out["flow_rate"] != 0 and out["units"]["flow_rate"] == "m3 s-1"
     assert out["wall_gap"] == 0.33e-6 and out["second_harmonic"] == 0.5
     for bad, message in (
-        (["--radius", "1e-7"], "--hydro stokeslets"),
+        (["--radius", "1e-7", "--c-par", "1e-3", "--c-perp", "2e-3"], "--radius"),
         (["--hydro", "stokeslets", "--c-par", "1e-3"], "--c-par"),
         (["--hydro", "stokeslets", "--segments", "8"], "coarser than the blob"),
         (["--drive", "angle", "--viscosity", "2e-3"], "--viscosity"),
@@ -861,3 +861,18 @@ def test_filament_command_animates_the_measured_period(tmp_path):
     assert Image.open(gif).n_frames == 20
     bad = CliRunner().invoke(main, [*args, "--animate", str(tmp_path / "beat.txt")])
     assert bad.exit_code == 2 and "--animate" in bad.output and ".gif" in bad.output
+
+
+def test_a_radius_with_local_drag_gives_slender_body_coefficients():
+    import json
+
+    from click.testing import CliRunner
+
+    from undulate.cli import main
+    from undulate.media import slender_body_coefficients
+
+    args = ["filament", "--radius", "0.1e-6", "--viscosity", "2e-3", "--periods", "2"]
+    out = json.loads(CliRunner().invoke(main, [*args, "--segments", "16", "--json"]).stdout)
+    c_par, c_perp = slender_body_coefficients(2e-3, 0.1e-6, 50e-6)
+    assert out["c_par"] == pytest.approx(c_par) and out["c_perp"] == pytest.approx(c_perp)
+    assert out["hydro"] == "local"

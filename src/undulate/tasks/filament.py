@@ -111,7 +111,9 @@ PARAMS = (
         "radius",
         Number(low=0, low_open=True, high=1e-2),
         0.1e-6,
-        "--hydro stokeslets: the filament's radius (m); segments no longer than sqrt(e) times it.",
+        "The filament's radius (m): with --hydro stokeslets the blobs' (segments no longer "
+        "than sqrt(e) times it); given with --hydro local (instead of --c-par, --c-perp), "
+        "the local drag of slender-body theory for it in --viscosity.",
         unit="m",
     ),
     Param(
@@ -239,7 +241,7 @@ PARAMS = (
 APPLIES = (
     Applies(
         "hydro",
-        {"local": ("c_par", "c_perp"), "stokeslets": ("radius", "wall_gap")},
+        {"local": ("c_par", "c_perp"), "stokeslets": ("wall_gap",)},
     ),
     Applies(
         "drive",
@@ -286,10 +288,11 @@ def filament(o: Options) -> TaskResult:
             drive, bx / 2
         )
     _check_amplitude(drive, amplitude, L, A, bx)
-    if o.given("viscosity") and o["hydro"] == "local" and not o["head_radius"]:
+    local_given = o["hydro"] == "local" and not o.given("radius")
+    if o.given("viscosity") and local_given and not o["head_radius"]:
         raise ParameterError(
-            "--viscosity sets a head's drag (--head-radius) or, with --hydro stokeslets, "
-            "the filament's: neither is here (the local drag is --c-perp, --c-par)"
+            "--viscosity sets a head's drag (--head-radius) or the filament's (--radius, or "
+            "--hydro stokeslets): neither is here (the local drag is --c-perp, --c-par)"
         )
     tethered = o["tethered"] or not wave
     if o["tethered"] and o["head_radius"] > 0:
@@ -438,6 +441,13 @@ def _drag_options(o) -> dict:
     """``c_par``, ``c_perp`` (local drag, defaults 1e-3 and 1.7e-3 Pa s) or ``hydro``
     (:class:`~undulate.elastic.hydrodynamic.StokesletDrag` of --radius in --viscosity,
     above a wall with --wall-gap)."""
+    if o["hydro"] == "local" and o.given("radius"):
+        from ..media import slender_body_coefficients
+
+        if o["c_par"] is not None or o["c_perp"] is not None:
+            raise ParameterError("give --radius (slender-body drag) or --c-par/--c-perp")
+        c_par, c_perp = slender_body_coefficients(o["viscosity"], o["radius"], o["length"])
+        return {"c_par": c_par, "c_perp": c_perp}
     if o["hydro"] == "local":
         c_par = 1.0e-3 if o["c_par"] is None else o["c_par"]
         return {"c_par": c_par, "c_perp": 1.7e-3 if o["c_perp"] is None else o["c_perp"]}
