@@ -245,6 +245,7 @@ def test_the_cell_by_gmres_is_the_dense_cell():
     args = ["bacterium", "--hydro", "stokeslets", "--filament-radius", "3e-8"]
     args += ["--surface-nodes", "100", "--phases", "2", "--solver", "iterative", "--json"]
     out = json.loads(CliRunner().invoke(main, args).stdout)
-    assert out["solver"] == "iterative"
+    assert out["solver"] == "iterative" and len(out["gmres_iterations"]) == 2
+    assert out["gmres_residual_max"] < 1e-8 and free[0]["gmres_iterations"] is None
     refused = CliRunner().invoke(main, ["bacterium", "--solver", "iterative"])
     assert refused.exit_code == 2 and "--solver" in refused.output

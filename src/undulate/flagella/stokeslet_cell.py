@@ -155,6 +155,8 @@ class CellSolve:
     R: np.ndarray
     G: np.ndarray
     spin: np.ndarray
+    gmres_iterations: int | None = None  # block GMRES iterations (None: dense LU)
+    gmres_residual: float | None = None  # its largest final relative residual
 
 
 def solve_cell(
@@ -187,11 +189,13 @@ def solve_cell(
         body = SimpleNamespace(nodes=x, weights=w)
         model = RegularizedStokeslets(viscosity, wall=wall)
         op = StokesletOperator(body, model, blobs=eps)
-        G = solve_mobility(body, model, J, operator=op).forces
+        solved = solve_mobility(body, model, J, operator=op)
+        G, counters = solved.forces, (solved.iterations[0], max(solved.residuals))
     else:
         A = np.empty((3 * len(x), 3 * len(x)))
         (kernels.blake_mobility if wall else kernels.stokeslet_mobility)(x, w, eps, A)
         G = np.linalg.solve(A / (8 * np.pi * viscosity), J)
+        counters = (None, None)
     R = -(J.T * np.repeat(w, 3)) @ G
     # the flagellum's rotlet: torque -4 pi mu a^2 (omega . t) t per length
     t = nodes.tangents
@@ -202,7 +206,19 @@ def solve_cell(
     k = 4 * np.pi * viscosity * nodes.radius**2 * w[nodes.body :]
     R += np.einsum("n,ni,nj->ij", k, tq, tq)
     spin = -np.einsum("n,ni,nj->ji", k, t, tq)  # (7, 3): the summed rotlet torque
-    return CellSolve(R, G.reshape(len(x), 3, 7), spin)
+    return CellSolve(R, G.reshape(len(x), 3, 7), spin, *counters)
+
+
+def gmres_counters(solves) -> dict:
+    """``gmres_iterations`` (block iterations of each solve, a list) and
+    ``gmres_residual_max`` of the iterative solves, both None for dense ones."""
+    its = [s.gmres_iterations for s in solves if s.gmres_iterations is not None]
+    if not its:
+        return {"gmres_iterations": None, "gmres_residual_max": None}
+    return {
+        "gmres_iterations": [int(i) for i in its],
+        "gmres_residual_max": float(max(s.gmres_residual for s in solves)),
+    }
 
 
 def free_motion(solve: CellSolve) -> np.ndarray:
@@ -240,10 +256,11 @@ def swim_stokeslets(
     ``speed``, path, rates, motor torque) from regularized Stokeslets."""
     axis, pivot = np.array([-1.0, 0.0, 0.0]), np.array([cell.cell.rear, 0.0, 0.0])
     phase = np.arange(int(phases)) * TWO_PI / int(phases)
-    qs, loads, res = [], [], []
+    qs, loads, res, solves = [], [], [], []
     for p in phase:
         nodes = cell_nodes(cell, surface_nodes, flagellum_nodes, p)
         s = solve_cell(nodes, cell.viscosity, False, np.zeros(3), axis, pivot, solver=solver)
+        solves.append(s)
         q = free_motion(s)
         qs.append(q)
         loads.append(float(s.R[6] @ q))  # N m per Hz
@@ -267,6 +284,7 @@ def swim_stokeslets(
         "wobble_speed": float(np.linalg.norm(qs[:, 1:3], axis=1).mean() * abs(scale)),
         "max_residual_force": float(max(r[0] for r in res)),
         "max_residual_torque": float(max(r[1] for r in res)),
+        **gmres_counters(solves),
     }
     return _summary(
         "stokeslets",
@@ -355,7 +373,7 @@ def swim_near_wall(
     axis_b, pivot_b = np.array([-1.0, 0.0, 0.0]), np.array([cell.cell.rear, 0.0, 0.0])
     g = np.eye(4)
     g[2, 3] = wall_distance
-    poses, twists, rates, torques, res = [g.copy()], [], [], [], []
+    poses, twists, rates, torques, res, solves = [g.copy()], [], [], [], [], []
     xi, dt = None, 0.0
 
     def solve_at(g, phase):
@@ -371,6 +389,7 @@ def swim_near_wall(
             nodes.radius,
         )
         s = solve_cell(turned, cell.viscosity, True, c, Rm @ axis_b, Rm @ pivot_b + c, lab, solver)
+        solves.append(s)
         q = free_motion(s)
         load = float(s.R[6] @ q)
         rate = _motor_rate(cell.motor, load)
@@ -407,7 +426,8 @@ def swim_near_wall(
         "motor_rate": np.array(rates),
         "motor_torque": np.array(torques),
     }
-    return _wall_summary(cell, run, res, wall_distance, surface_nodes, flagellum_nodes), run
+    summary = _wall_summary(cell, run, res, wall_distance, surface_nodes, flagellum_nodes)
+    return {**summary, **gmres_counters(solves)}, run
 
 
 def _wall_summary(cell, run, res, wall_distance, surface_nodes, flagellum_nodes) -> dict:

@@ -43,6 +43,8 @@ UNITS = {
     "max_residual_torque": "1",
     "surface_nodes": "1",
     "solver": "1",
+    "gmres_iterations": "1",
+    "gmres_residual_max": "1",
     "flagellum_nodes": "1",
     "wall_distance": "m",  # initial height of the cell's axis above the wall z = 0
     "circling_radius": "m",
