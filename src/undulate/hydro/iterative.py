@@ -100,6 +100,20 @@ def near_cutoff(tolerance: float) -> float:
     return max(MIN_CUTOFF, (0.1 / tolerance) ** 0.25)
 
 
+@njit(cache=True, inline="always")
+def _pair_terms(x, i, j, e2):
+    """The separation ``r = x_i - x_j`` and the two factors of the regularized Stokeslet
+    ``S_e(r) g = a g + b (r . g) r``: ``a = (r^2 + 2 e^2) / (r^2 + e^2)^{3/2}``, ``b =
+    1 / (r^2 + e^2)^{3/2}`` (one reciprocal square root)."""
+    rx = x[i, 0] - x[j, 0]
+    ry = x[i, 1] - x[j, 1]
+    rz = x[i, 2] - x[j, 2]
+    r2 = rx * rx + ry * ry + rz * rz
+    inv = 1.0 / np.sqrt(r2 + e2)
+    b = inv * inv * inv
+    return rx, ry, rz, (r2 + 2.0 * e2) * b, b
+
+
 @njit(cache=True, parallel=True, fastmath=True)
 def direct_velocity(x, g, eps, out):
     """``out_i = sum_j S_e_j(x_i - x_j) g_j`` (``8 pi mu`` times the velocity of the
@@ -112,16 +126,9 @@ def direct_velocity(x, g, eps, out):
         ux = 0.0
         uy = 0.0
         uz = 0.0
-        xi, yi, zi = x[i, 0], x[i, 1], x[i, 2]
         for j in range(n):
-            rx = xi - x[j, 0]
-            ry = yi - x[j, 1]
-            rz = zi - x[j, 2]
-            r2 = rx * rx + ry * ry + rz * rz
-            inv = 1.0 / np.sqrt(r2 + e2[j])
-            inv3 = inv * inv * inv
-            a = (r2 + 2.0 * e2[j]) * inv3
-            dot = (rx * g[j, 0] + ry * g[j, 1] + rz * g[j, 2]) * inv3
+            rx, ry, rz, a, b = _pair_terms(x, i, j, e2[j])
+            dot = (rx * g[j, 0] + ry * g[j, 1] + rz * g[j, 2]) * b
             ux += a * g[j, 0] + dot * rx
             uy += a * g[j, 1] + dot * ry
             uz += a * g[j, 2] + dot * rz
@@ -139,17 +146,10 @@ def direct_velocity_columns(x, g, eps, out):
     e2 = eps * eps
     for i in prange(n):
         acc = np.zeros((3, k))
-        xi, yi, zi = x[i, 0], x[i, 1], x[i, 2]
         for j in range(n):
-            rx = xi - x[j, 0]
-            ry = yi - x[j, 1]
-            rz = zi - x[j, 2]
-            r2 = rx * rx + ry * ry + rz * rz
-            inv = 1.0 / np.sqrt(r2 + e2[j])
-            inv3 = inv * inv * inv
-            a = (r2 + 2.0 * e2[j]) * inv3
+            rx, ry, rz, a, b = _pair_terms(x, i, j, e2[j])
             for c in range(k):
-                dot = (rx * g[j, 0, c] + ry * g[j, 1, c] + rz * g[j, 2, c]) * inv3
+                dot = (rx * g[j, 0, c] + ry * g[j, 1, c] + rz * g[j, 2, c]) * b
                 acc[0, c] += a * g[j, 0, c] + dot * rx
                 acc[1, c] += a * g[j, 1, c] + dot * ry
                 acc[2, c] += a * g[j, 2, c] + dot * rz

@@ -213,17 +213,23 @@ def swim_shapes(
         width = 3 if held else 2
         for k, (nodes, shift, centre, _, _), x in zip(chunk, built, solutions, strict=True):
             f = x[: width * n].reshape(n, width)[:, :2]
-            ux, uy, w = x[width * n :]
-            # the planar solver's convention: displacement of the origin, u_0 = u_c - w x c
-            twists[k] = (ux + w * centre[1], uy - w * centre[0], w)
-            wf = nodes.weights[:, None] * f
-            q = nodes.nodes[:, :2] - centre[:2]
-            residuals[k] = balance_residuals(q, wf)
-            v = shift[:, :2] + np.column_stack([ux - w * q[:, 1], uy + w * q[:, 0]])
-            dissipation[k] = -np.sum(wf * v)
+            outcome = _step_outcome(nodes, shift, centre, f, *x[width * n :])
+            twists[k], residuals[k], dissipation[k], wf = outcome
             if with_forces:
                 forces[k] = wf
     return StepSolution(twists, residuals[:, 0], residuals[:, 1], dissipation, forces)
+
+
+def _step_outcome(nodes, shift, centre, f, ux, uy, w):
+    """One step's (twist, (residual force, residual torque), dissipation, node forces)
+    from the in-plane forces per unit weight ``f`` and the rigid motion (ux, uy, w) about
+    ``centre``; the twist in the planar solver's convention, the displacement of the
+    origin ``u_0 = u_c - w x c``."""
+    wf = nodes.weights[:, None] * f
+    q = nodes.nodes[:, :2] - centre[:2]
+    v = shift[:, :2] + np.column_stack([ux - w * q[:, 1], uy + w * q[:, 0]])
+    twist = (ux + w * centre[1], uy - w * centre[0], w)
+    return twist, balance_residuals(q, wf), -np.sum(wf * v), wf
 
 
 def _swim_shapes_iterative(pts, model, radius, profile, with_forces) -> StepSolution:
@@ -237,13 +243,9 @@ def _swim_shapes_iterative(pts, model, radius, profile, with_forces) -> StepSolu
         nodes, shift = step_nodes(pts[k], pts[k + 1], radius, profile)
         centre = np.append(pts[k].mean(axis=0), 0.0)
         step = swim_step(nodes, shift, model, centre, solver="iterative")
-        ux, uy, w = step.velocity[0], step.velocity[1], step.angular_velocity[2]
-        twists[k] = (ux + w * centre[1], uy - w * centre[0], w)
-        wf = nodes.weights[:, None] * step.forces[:, :2]
-        q = nodes.nodes[:, :2] - centre[:2]
-        residuals[k] = balance_residuals(q, wf)
-        v = shift[:, :2] + np.column_stack([ux - w * q[:, 1], uy + w * q[:, 0]])
-        dissipation[k] = -np.sum(wf * v)
+        motion = (step.velocity[0], step.velocity[1], step.angular_velocity[2])
+        outcome = _step_outcome(nodes, shift, centre, step.forces[:, :2], *motion)
+        twists[k], residuals[k], dissipation[k], wf = outcome
         if with_forces:
             forces[k] = wf
     return StepSolution(twists, residuals[:, 0], residuals[:, 1], dissipation, forces)
