@@ -175,6 +175,11 @@ def test_planar_gaits_by_gmres_equal_the_dense_steps():
     gmres = json.loads(runner.invoke(main, [*base, "--solver", "iterative"]).output)
     assert gmres["hydro"]["solver"] == "iterative" and dense["hydro"]["solver"] == "dense"
     assert gmres["speed"] == pytest.approx(dense["speed"], rel=1e-9)
+    assert gmres["hydro"]["gmres_iterations_max"] >= 1
+    assert "gmres_iterations_max" not in dense["hydro"]
+    from undulate.summary import missing_units
+
+    assert missing_units(gmres) == []
     flow = ["flow", "swim", "--hydro", "stokeslets", "--points", "81", "--solver", "iterative"]
     out = runner.invoke(main, [*flow, "--json"])
     assert out.exit_code == 0, out.output

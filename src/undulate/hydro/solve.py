@@ -221,6 +221,9 @@ class SwimStep:
         changes).
     residual_force, residual_torque : float
         Relative net force and torque (:func:`balance_residuals`).
+    gmres_iterations, gmres_residual : int or float or None
+        By GMRES: its block iterations and largest final relative residual (None for
+        the dense LU).
     """
 
     velocity: np.ndarray
@@ -229,6 +232,8 @@ class SwimStep:
     forces: np.ndarray
     residual_force: float
     residual_torque: float
+    gmres_iterations: int | None = None
+    gmres_residual: float | None = None
 
     @property
     def twist(self) -> np.ndarray:
@@ -262,6 +267,7 @@ def swim_step(
     if v.shape != x.shape or not np.all(np.isfinite(v)):
         raise InputError(f"velocities must be finite with shape {x.shape}, got {v.shape}")
     n = len(x)
+    counters = (None, None)
     if choose_solver(solver, model, n) == "dense":
         solution = np.linalg.solve(*free_swimmer_system(body, v, model, c))
         f, twist = solution[: 3 * n].reshape(n, 3), solution[3 * n :]
@@ -273,8 +279,9 @@ def swim_step(
         JW = J.T * np.repeat(w, 3)
         twist = -np.linalg.solve(JW @ columns.forces[:, :6], JW @ columns.forces[:, 6])
         f = (columns.forces[:, 6] + columns.forces[:, :6] @ twist).reshape(n, 3)
+        counters = (columns.iterations[0], max(columns.residuals))
     residual_force, residual_torque = balance_residuals(x - c, w[:, None] * f)
-    return SwimStep(twist[:3], twist[3:], c, f, residual_force, residual_torque)
+    return SwimStep(twist[:3], twist[3:], c, f, residual_force, residual_torque, *counters)
 
 
 def flow_velocity(points, body, forces, model: Hydrodynamics) -> np.ndarray:

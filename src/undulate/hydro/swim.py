@@ -234,21 +234,24 @@ def _step_outcome(nodes, shift, centre, f, ux, uy, w):
 
 def _swim_shapes_iterative(pts, model, radius, profile, with_forces) -> StepSolution:
     """:func:`swim_shapes` of a free swimmer by GMRES, step by step (the same nodes and
-    conventions as the dense path)."""
+    conventions as the dense path); the solution's ``iterations`` are GMRES's block
+    iterations of each step."""
     steps, n = pts.shape[0] - 1, pts.shape[1] - 1
     twists, residuals = np.empty((steps, 3)), np.empty((steps, 2))
     dissipation = np.empty(steps)
     forces = np.empty((steps, n, 2)) if with_forces else None
+    iterations = np.empty(steps, dtype=int)
     for k in range(steps):
         nodes, shift = step_nodes(pts[k], pts[k + 1], radius, profile)
         centre = np.append(pts[k].mean(axis=0), 0.0)
         step = swim_step(nodes, shift, model, centre, solver="iterative")
+        iterations[k] = step.gmres_iterations
         motion = (step.velocity[0], step.velocity[1], step.angular_velocity[2])
         outcome = _step_outcome(nodes, shift, centre, step.forces[:, :2], *motion)
         twists[k], residuals[k], dissipation[k], wf = outcome
         if with_forces:
             forces[k] = wf
-    return StepSolution(twists, residuals[:, 0], residuals[:, 1], dissipation, forces)
+    return StepSolution(twists, residuals[:, 0], residuals[:, 1], dissipation, forces, iterations)
 
 
 @dataclass(frozen=True)

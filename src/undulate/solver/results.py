@@ -199,4 +199,7 @@ def _run_attrs(shapes, medium, method, solution, has_time, hydro) -> dict:
     if hydro is not None:
         described = hydro.describe()
         attrs.update({f"hydro_{k}": v for k, v in described.items() if v is not None})
+        if solution.iterations is not None:  # GMRES's block iterations per step
+            attrs["hydro_gmres_iterations_max"] = int(np.max(solution.iterations))
+            attrs["hydro_gmres_iterations_mean"] = float(np.mean(solution.iterations))
     return attrs

@@ -46,6 +46,13 @@ WELL_RESOLVED_POINTS = 17
 
 UNITS = {
     **COMMON_UNITS,
+    # the non-local models' block (--hydro sbt/stokeslets)
+    "hydro.radius": "m",
+    "hydro.wall_distance": "m",
+    "hydro.viscosity": "Pa s",
+    "hydro.nodes": "1",
+    "hydro.gmres_iterations_max": "1",
+    "hydro.gmres_iterations_mean": "1",
     "speed": "m s-1",
     "mean_velocity": "m s-1",
     "mean_instantaneous_speed": "m s-1",
@@ -214,7 +221,7 @@ MEDIUM_OPTIONS = {
     "wavelength",
 }
 COMMON_OPTIONS = MEDIUM_OPTIONS | {"method", "out"}
-HYDRO_OPTIONS = {"hydro", "slenderness", "radius_profile", "wall_distance"}
+HYDRO_OPTIONS = {"hydro", "slenderness", "radius_profile", "wall_distance", "solver"}
 GAIT_OPTIONS = (
     COMMON_OPTIONS
     | HYDRO_OPTIONS
@@ -383,6 +390,9 @@ def _gait(o: Options):
         summary |= _bingham_number(g, medium)
     if hydro is not None:
         summary["hydro"] = hydro.describe() | {"nodes": o["points"] - 1}
+        for key in ("gmres_iterations_max", "gmres_iterations_mean"):
+            if f"hydro_{key}" in ds.attrs:
+                summary["hydro"][key] = ds.attrs[f"hydro_{key}"]
     summary["warnings"] = _resolution_warnings(o)
     return ds, summary, "lab_points"
 
