@@ -39,7 +39,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError
-from ..hydro import kernels
 from ..hydro.solve import rigid_motion_map
 from .bacterium import TWO_PI, Bacterium, Motor, _summary, flagellum_screw, path_of
 from .stokeslet_cell import (
@@ -47,6 +46,9 @@ from .stokeslet_cell import (
     SURFACE_NODES,
     body_surface,
     least_flagellum_nodes,
+    mobility_solve,
+    residuals,
+    rotlet_terms,
 )
 
 #: Most flagella on one body.
@@ -188,11 +190,8 @@ def solve_multi(nodes: MultiNodes, viscosity: float) -> MultiSolve:
     """The resistance of the cell in free space (dense LU of the 3M mobility)."""
     x = np.ascontiguousarray(nodes.nodes, float)
     w = np.ascontiguousarray(nodes.weights, float)
-    A = np.empty((3 * len(x), 3 * len(x)))
-    kernels.stokeslet_mobility(x, w, np.ascontiguousarray(nodes.blobs, float), A)
-    A /= 8 * np.pi * viscosity
     J = multi_motion_map(nodes)
-    G = np.linalg.solve(A, J)
+    G = mobility_solve(x, w, nodes.blobs, J, viscosity, wall=False)[0]
     R = -(J.T * np.repeat(w, 3)) @ G
     n, m = nodes.flagella, nodes.per_flagellum
     rot = np.zeros((n, 3, 6 + n))  # spin rate vector of each flagellum per unit q
@@ -200,11 +199,8 @@ def solve_multi(nodes: MultiNodes, viscosity: float) -> MultiSolve:
     rot[np.arange(n), :, 6 + np.arange(n)] = nodes.axes
     rot = np.repeat(rot, m, axis=0)  # per flagellum node
     t = nodes.tangents
-    tq = np.einsum("ni,nij->nj", t, rot)
-    k = 4 * np.pi * viscosity * nodes.radius**2 * w[nodes.body :]
-    R += np.einsum("n,ni,nj->ij", k, tq, tq)
-    spin = -np.einsum("n,ni,nj->ji", k, t, tq)
-    return MultiSolve(R, G.reshape(len(x), 3, 6 + n), spin)
+    spin_R, spin = rotlet_terms(t, np.einsum("ni,nij->nj", t, rot), nodes, viscosity)
+    return MultiSolve(R + spin_R, G.reshape(len(x), 3, 6 + n), spin)
 
 
 def motor_balance(R: np.ndarray, motor: Motor, flagella: int) -> np.ndarray:
@@ -239,14 +235,9 @@ def motor_balance(R: np.ndarray, motor: Motor, flagella: int) -> np.ndarray:
 
 
 def multi_residuals(nodes: MultiNodes, solve: MultiSolve, q: np.ndarray):
-    """Relative net force and torque on the whole cell at ``q``."""
-    F = nodes.weights[:, None] * (solve.G @ q)
-    arms = np.cross(nodes.nodes, F)
-    torque = arms.sum(0) + solve.spin.T @ q
-    return (
-        float(np.linalg.norm(F.sum(0)) / np.abs(F).sum()),
-        float(np.linalg.norm(torque) / np.linalg.norm(arms, axis=1).sum()),
-    )
+    """Relative net force and torque on the whole cell at ``q`` (about the origin; the
+    single cell's :func:`~undulate.flagella.stokeslet_cell.residuals`)."""
+    return residuals(nodes, solve, q, np.zeros(3))
 
 
 def swim_multi(

@@ -176,10 +176,26 @@ def solve_cell(
     wall)."""
     x = np.ascontiguousarray(nodes.nodes if lab_nodes is None else lab_nodes, float)
     w = np.ascontiguousarray(nodes.weights, float)
-    eps = np.ascontiguousarray(nodes.blobs, float)
     if wall:
         require_above_wall(x, "node")
     J = motion_map(x, nodes.body, centre, axis, pivot)
+    G, counters = mobility_solve(x, w, nodes.blobs, J, viscosity, wall, solver)
+    R = -(J.T * np.repeat(w, 3)) @ G
+    rot = np.zeros((3, 7))
+    rot[:, 3:6] = np.eye(3)
+    rot[:, 6] = axis
+    spin_R, spin = rotlet_terms(nodes.tangents, nodes.tangents @ rot, nodes, viscosity)
+    R += spin_R
+    return CellSolve(R, G.reshape(len(x), 3, 7), spin, *counters)
+
+
+def mobility_solve(x, w, blobs, J, viscosity, wall, solver="dense"):
+    """Node forces per unit weight ``G`` ``(3N, k)`` with ``A G = J`` for the mobility of
+    regularized Stokeslets at ``x`` (weights ``w``, one blob per node; above the wall z =
+    0 with ``wall``), by dense LU or by GMRES on the matrix-free product
+    (:func:`undulate.hydro.iterative.solve_mobility`); and ``(iterations, residual)`` of
+    GMRES, ``(None, None)`` for LU."""
+    eps = np.ascontiguousarray(blobs, float)
     if solver == "iterative":
         from types import SimpleNamespace
 
@@ -188,25 +204,22 @@ def solve_cell(
 
         body = SimpleNamespace(nodes=x, weights=w)
         model = RegularizedStokeslets(viscosity, wall=wall)
-        op = StokesletOperator(body, model, blobs=eps)
-        solved = solve_mobility(body, model, J, operator=op)
-        G, counters = solved.forces, (solved.iterations[0], max(solved.residuals))
-    else:
-        A = np.empty((3 * len(x), 3 * len(x)))
-        (kernels.blake_mobility if wall else kernels.stokeslet_mobility)(x, w, eps, A)
-        G = np.linalg.solve(A / (8 * np.pi * viscosity), J)
-        counters = (None, None)
-    R = -(J.T * np.repeat(w, 3)) @ G
-    # the flagellum's rotlet: torque -4 pi mu a^2 (omega . t) t per length
-    t = nodes.tangents
-    rot = np.zeros((3, 7))
-    rot[:, 3:6] = np.eye(3)
-    rot[:, 6] = axis
-    tq = t @ rot  # (n_f, 7): the spin rate about each tangent per unit q
-    k = 4 * np.pi * viscosity * nodes.radius**2 * w[nodes.body :]
-    R += np.einsum("n,ni,nj->ij", k, tq, tq)
-    spin = -np.einsum("n,ni,nj->ji", k, t, tq)  # (7, 3): the summed rotlet torque
-    return CellSolve(R, G.reshape(len(x), 3, 7), spin, *counters)
+        solved = solve_mobility(body, model, J, operator=StokesletOperator(body, model, blobs=eps))
+        return solved.forces, (solved.iterations[0], max(solved.residuals))
+    A = np.empty((3 * len(x), 3 * len(x)))
+    (kernels.blake_mobility if wall else kernels.stokeslet_mobility)(x, w, eps, A)
+    return np.linalg.solve(A / (8 * np.pi * viscosity), J), (None, None)
+
+
+def rotlet_terms(tangents, spin_rates, nodes, viscosity):
+    """The flagellum nodes' rotlet (torque ``-4 pi mu a^2 (omega . t) t`` per length,
+    the spin of each element about its own tangent): its part of the resistance ``(k,
+    k)`` and the summed torques ``(k, 3)`` per unit generalized velocity, for the spin
+    rates about each tangent ``spin_rates`` ``(n_f, k)`` (``nodes`` gives the radius and
+    the weights after its first ``body`` nodes)."""
+    k = 4 * np.pi * viscosity * nodes.radius**2 * np.asarray(nodes.weights)[nodes.body :]
+    resistance = np.einsum("n,ni,nj->ij", k, spin_rates, spin_rates)
+    return resistance, -np.einsum("n,ni,nj->ji", k, tangents, spin_rates)
 
 
 def gmres_counters(solves) -> dict:
