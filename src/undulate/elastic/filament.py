@@ -413,7 +413,7 @@ class ElasticFilament:
         rows = (first_row[:, None] + np.arange(2)).ravel()
         field = self._magnet_field()
         drive = K.ANGLE if self.drive == "angle" else K.TRANSVERSE
-        c_scale = self.c_perp
+        S = self.c_perp * h * 1.5 / dt + 6.0 * k  # the rows' scale, as the compiled steps'
         self.pumped = np.zeros(steps)
         failures = 0
         for step in range(steps):
@@ -422,7 +422,6 @@ class ElasticFilament:
             alpha = 1.5 if bdf2 else 1.0
             K._predict(r, r_prev, bdf2, guess, base)
             D = self.hydro.resistance(guess, w)
-            S = c_scale * h * 1.5 / dt + 6.0 * k
             if free:
                 K.active_moments(n, h, 0.0 if field[0] else self.amplitude, self.wavenumber,
                                  self.omega, t, m)  # fmt: skip

@@ -68,6 +68,9 @@ SPERM_VISCOSITIES = (1e-3, 5e-3)
 MAGNETOELASTIC, STATIC_FIELD = 4.0, 0.01
 SMALL_FIELD = 0.01 * STATIC_FIELD
 MAGNETIC_HEAD = 0.3
+#: The magnetic swimmer's moment per length (A m) and its head's drag (N s/m).
+MAGNETIC_MOMENT = MAGNETOELASTIC * STIFFNESS / (STATIC_FIELD * LENGTH**2)
+MAGNETIC_HEAD_DRAG = MAGNETIC_HEAD * C_PERP * LENGTH
 MAGNETIC_SPERM_NUMBERS = (1.5, 2.3, 3.0, 4.5, 6.0)
 
 
@@ -152,8 +155,7 @@ def _beat_measures(f, b) -> dict:
 
 def _magnetic(sp, field=SMALL_FIELD, segments=64, periods=40):
     """The magnetic swimmer at Sp: its beat, and the closed-form speed."""
-    moment = MAGNETOELASTIC * STIFFNESS / (STATIC_FIELD * LENGTH**2)
-    zeta = MAGNETIC_HEAD * C_PERP * LENGTH
+    moment, zeta = MAGNETIC_MOMENT, MAGNETIC_HEAD_DRAG
     f = ElasticFilament(
         LENGTH,
         STIFFNESS,
@@ -200,8 +202,7 @@ def _sperm_panels(axes, out) -> None:
 def _magnetic_panels(axes, out) -> None:
     ax = axes[0]
     grid = np.linspace(1.0, 7.0, 121)
-    moment = MAGNETOELASTIC * STIFFNESS / (STATIC_FIELD * LENGTH**2)
-    zeta = MAGNETIC_HEAD * C_PERP * LENGTH
+    moment, zeta = MAGNETIC_MOMENT, MAGNETIC_HEAD_DRAG
 
     def scale(sp):  # speeds in L f (B_y / B_x)^2, the small-field law's own unit
         return LENGTH * _frequency(sp) * (SMALL_FIELD / STATIC_FIELD) ** 2

@@ -219,7 +219,7 @@ def cilia_carpet(
     phi = beat or beat_angle(length, amplitude, asymmetry)
     model = RegularizedStokeslets(viscosity, wall=True)
     if segments is None:
-        segments = int(np.ceil(length / (model.blob_factor * radius)))
+        segments = cilium_segments(length, radius)
     base_height = model.blob_factor * radius  # the first node clears the wall
     phase = beat_phases(phi, phases) if phase_lag == 0 else np.linspace(0.0, 1.0, phases + 1)
     phases = len(phase) - 1
@@ -267,6 +267,14 @@ def cilia_carpet(
         "gmres_iterations": iterations or None,
         "gmres_residuals": residuals or None,
     }
+
+
+def cilium_segments(length: float, radius: float) -> int:
+    """The fewest segments of a cilium no coarser than the blob (sqrt(e) radius), each a
+    force node of :func:`cilia_carpet`."""
+    from .models import MATCHED_BLOB
+
+    return int(np.ceil(length / (MATCHED_BLOB * radius)))
 
 
 def _carpet_nodes(a: np.ndarray, b: np.ndarray, radius: float):

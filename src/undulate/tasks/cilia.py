@@ -144,19 +144,19 @@ def check_cilium(o: Options) -> None:
 
 
 def _nodes(o: Options) -> int:
-    """Force nodes of all the cilia: segments no coarser than the blob (sqrt(e) radius)."""
-    from ..hydro.models import MATCHED_BLOB
+    """Force nodes of all the cilia (:func:`~undulate.hydro.pump.cilium_segments` each)."""
+    from ..hydro.pump import cilium_segments
 
-    return int(o["count"] * -(-o["length"] // (MATCHED_BLOB * o["radius"])))
+    return o["count"] * cilium_segments(o["length"], o["radius"])
 
 
-def _solver(o: Options, nodes: float) -> str:
-    """The solver --solver names, ``auto`` resolved by the node count."""
-    from ..hydro.solve import ITERATIVE_NODES
+def _solver(o: Options, nodes: int) -> str:
+    """The solver --solver names, ``auto`` resolved by the node count as the hydro
+    layer resolves it (:func:`~undulate.hydro.solve.choose_solver`)."""
+    from ..hydro.models import RegularizedStokeslets
+    from ..hydro.solve import choose_solver
 
-    if o["solver"] != "auto":
-        return o["solver"]
-    return "iterative" if nodes > ITERATIVE_NODES else "dense"
+    return choose_solver(o["solver"], RegularizedStokeslets(o["viscosity"], wall=True), nodes)
 
 
 def cilia(o: Options) -> TaskResult:

@@ -72,6 +72,9 @@ UNITS = {
     "animation": "1",
 }
 
+#: The local drag's default coefficients (Pa s): a flagellum in water.
+LOCAL_C_PAR, LOCAL_C_PERP = 1.0e-3, 1.7e-3
+
 PARAMS = (
     Param("length", LENGTH, 50e-6, "Filament length L (m).", unit="m"),
     Param(
@@ -86,7 +89,7 @@ PARAMS = (
         Number(low=0, low_open=True, least=1e-9, high=1e9),
         None,
         "Normal drag per length per speed (Pa s); about 1.7e-3 for a flagellum in water.  "
-        "[default: 1.7e-3 with --hydro local]",
+        f"[default: {LOCAL_C_PERP:g} with --hydro local]",
         unit="Pa s",
         show_default=False,
     ),
@@ -94,7 +97,8 @@ PARAMS = (
         "c_par",
         Number(low=0, low_open=True, least=1e-9, high=1e9),
         None,
-        "Tangential drag per length per speed (Pa s).  [default: 1.0e-3 with --hydro local]",
+        f"Tangential drag per length per speed (Pa s).  [default: {LOCAL_C_PAR:g} with "
+        "--hydro local]",
         unit="Pa s",
         show_default=False,
     ),
@@ -438,7 +442,8 @@ def _beat_summary(f, b, amplitude):
 
 
 def _drag_options(o) -> dict:
-    """``c_par``, ``c_perp`` (local drag, defaults 1e-3 and 1.7e-3 Pa s) or ``hydro``
+    """``c_par``, ``c_perp`` (local drag, defaults :data:`LOCAL_C_PAR` and
+    :data:`LOCAL_C_PERP`) or ``hydro``
     (:class:`~undulate.elastic.hydrodynamic.StokesletDrag` of --radius in --viscosity,
     above a wall with --wall-gap)."""
     if o["hydro"] == "local" and o.given("radius"):
@@ -449,8 +454,8 @@ def _drag_options(o) -> dict:
         c_par, c_perp = slender_body_coefficients(o["viscosity"], o["radius"], o["length"])
         return {"c_par": c_par, "c_perp": c_perp}
     if o["hydro"] == "local":
-        c_par = 1.0e-3 if o["c_par"] is None else o["c_par"]
-        return {"c_par": c_par, "c_perp": 1.7e-3 if o["c_perp"] is None else o["c_perp"]}
+        c_par = LOCAL_C_PAR if o["c_par"] is None else o["c_par"]
+        return {"c_par": c_par, "c_perp": LOCAL_C_PERP if o["c_perp"] is None else o["c_perp"]}
     from ..elastic.hydrodynamic import StokesletDrag
 
     wall = o["wall_gap"] is not None
