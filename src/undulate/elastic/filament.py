@@ -393,8 +393,8 @@ class ElasticFilament:
         set to zero, plus ``D v`` and ``(alpha / dt) D``, solved densely; the same
         diagnostics as the compiled steps, and the volume pumped along a wall per step
         in ``self.pumped`` (m^3/s)."""
+        from ..neuromech.kernels import from_band
         from . import kernels as K
-        from .hydrodynamic import band_to_dense
 
         r, r_prev, mu = self.positions, self.previous, self.tensions_scaled
         n, free = self.segments, self.drive in FREE_DRIVES
@@ -450,7 +450,7 @@ class ElasticFilament:
                 done = force_res < self.tolerance and length_res < self.tolerance
                 if done or iterations >= self.max_iterations:
                     break
-                J = band_to_dense(band, K.BAND)
+                J = from_band(band, K.BAND)
                 J[np.ix_(rows, rows)] += D[np.ix_(entries, entries)] * (alpha / dt)
                 delta = np.linalg.solve(J, rhs)
                 iterations += 1

@@ -125,13 +125,3 @@ class StokesletDrag:
         along = np.zeros((len(x), 3))
         along[:, 0] = forces_on_fluid[:, 1]
         return wall_flow_rate(along, x[:, 2], self.viscosity)
-
-
-def band_to_dense(band: np.ndarray, band_width: int) -> np.ndarray:
-    """The square matrix of a band array ``band[row, col - row + band_width]``."""
-    n = band.shape[0]
-    rows, offsets = np.nonzero(band)
-    cols = rows + offsets - band_width
-    out = np.zeros((n, n))
-    out[rows, cols] = band[rows, offsets]
-    return out

@@ -365,12 +365,13 @@ def to_band(dense: np.ndarray) -> np.ndarray:
     return band
 
 
-def from_band(band: np.ndarray) -> np.ndarray:
-    """The dense ``(n, n)`` matrix of band storage (all WIDTH diagonals)."""
+def from_band(band: np.ndarray, sub: int = BAND) -> np.ndarray:
+    """The dense ``(n, n)`` matrix of band storage ``band[i, j - i + sub] = A[i, j]`` (all
+    its columns; ``sub`` sub-diagonals, this module's BAND by default)."""
     n = band.shape[0]
     dense = np.zeros((n, n))
-    for column in range(WIDTH):
-        offset = column - BAND
+    for column in range(band.shape[1]):
+        offset = column - sub
         rows = np.arange(max(0, -offset), min(n, n - offset))
         dense[rows, rows + offset] = band[rows, column]
     return dense
